@@ -195,12 +195,7 @@ impl MethodKind {
 
 /// The lowercase name of a criterion, as written in suites and on the command line.
 pub fn criterion_name(c: Criterion) -> &'static str {
-    match c {
-        Criterion::Mean => "mean",
-        Criterion::Tight => "tight",
-        Criterion::Area => "area",
-        Criterion::Abn => "abn",
-    }
+    c.get().name()
 }
 
 type Table = toml::Table;

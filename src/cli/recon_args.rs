@@ -34,6 +34,10 @@ pub struct ReconOptArgs {
     /// distance to the face's vertices, the thesis) or distance (to the face itself).
     #[arg(long, value_enum, default_value = "spread")]
     pub ranking: RankingArg,
+    /// Skip the repair stage (taking out and re-inserting the points around edges far longer
+    /// than the local spacing): the thesis' plain method.
+    #[arg(long)]
+    pub no_repair: bool,
 }
 
 /// Site rankings on the command line.
@@ -78,6 +82,7 @@ impl ReconOptArgs {
                 RankingArg::Spread => Ranking::Spread,
                 RankingArg::Distance => Ranking::Distance,
             },
+            repair: !self.no_repair,
         })
     }
 }

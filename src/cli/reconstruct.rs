@@ -133,7 +133,7 @@ pub fn run(args: &ReconstructArgs) -> Result<()> {
         "mesh": facts.json(),
         "criterion": opts.criterion,
         "energy_before": r.energy_before, "energy_after": r.energy_after,
-        "flips": r.flips, "stages": r.stages,
+        "flips": r.flips, "repair": r.repair, "stages": r.stages,
         "seconds": seconds, "peak_memory_bytes": super::peak_memory(),
     });
     if let Some(path) = &args.report {
@@ -167,6 +167,15 @@ pub fn run(args: &ReconstructArgs) -> Result<()> {
             r.flips.applied,
             r.flips.rounds
         );
+        if opts.repair {
+            println!(
+                "repair              {} long edges before, {} after ({} points re-inserted in {} passes)",
+                r.repair.long_edges_before,
+                r.repair.long_edges_after,
+                r.repair.reinserted,
+                r.repair.passes
+            );
+        }
         let stages: Vec<String> = r
             .stages
             .iter()

@@ -114,6 +114,34 @@ impl KdTree {
         }
         best
     }
+
+    /// The payloads of all items within distance `r` of `q` (inclusive), in no order.
+    pub fn within(&self, q: &Point, r: f64) -> Vec<u32> {
+        let mut out = Vec::new();
+        if self.nodes.is_empty() {
+            return out;
+        }
+        let r2 = r * r;
+        let mut stack = vec![0u32];
+        while let Some(id) = stack.pop() {
+            let n = self.nodes[id as usize];
+            if Self::box_dist2(&n, q) > r2 {
+                continue;
+            }
+            if n.left == u32::MAX {
+                out.extend(
+                    self.items[n.start as usize..n.end as usize]
+                        .iter()
+                        .filter(|(p, _)| (p - q).norm_squared() <= r2)
+                        .map(|(_, v)| *v),
+                );
+            } else {
+                stack.push(n.left);
+                stack.push(n.right);
+            }
+        }
+        out
+    }
 }
 
 #[cfg(test)]
@@ -148,6 +176,13 @@ mod tests {
                 got.iter().map(|g| g.0).collect::<Vec<_>>(),
                 all[..5].to_vec()
             );
+            let r = 0.05;
+            let mut near = tree.within(&q, r);
+            near.sort_unstable();
+            let brute: Vec<u32> = (0..pts.len() as u32)
+                .filter(|&i| (pts[i as usize] - q).norm() <= r)
+                .collect();
+            assert_eq!(near, brute);
         }
     }
 }

@@ -145,6 +145,21 @@ impl Mesh {
         self.outgoing(a).find(|&h| self.target(h) == b)
     }
 
+    /// Whether `a-b` is an edge, walking both stars in step so the cost is twice the smaller
+    /// degree: the carcase's v* has thousands of neighbours, and every flip near it asks.
+    pub fn has_edge(&self, a: VertexId, b: VertexId) -> bool {
+        let (mut sa, mut sb) = (self.outgoing(a), self.outgoing(b));
+        loop {
+            match (sa.next(), sb.next()) {
+                (Some(h), _) if self.target(h) == b => return true,
+                (_, Some(h)) if self.target(h) == a => return true,
+                (Some(_), Some(_)) => {}
+                // One star is exhausted without meeting the other vertex.
+                _ => return false,
+            }
+        }
+    }
+
     /// Number of edges (equivalently faces) around `v`; 0 when isolated.
     pub fn degree(&self, v: VertexId) -> usize {
         self.outgoing(v).count()

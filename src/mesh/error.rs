@@ -94,3 +94,19 @@ pub enum FlipError {
         d: VertexId,
     },
 }
+
+/// Why a vertex removal was refused; the mesh is left unchanged.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+pub enum RemoveError {
+    /// Only vertices of degree 3 can be removed (flip the others down first).
+    #[error("vertex {v} has degree {degree}, not 3")]
+    NotDegree3 {
+        /// Offending vertex.
+        v: VertexId,
+        /// Its degree (0 when isolated).
+        degree: usize,
+    },
+    /// Removing a vertex of a tetrahedron would leave two faces on the same three vertices.
+    #[error("the mesh is a tetrahedron; no vertex can be removed")]
+    Tetrahedron,
+}

@@ -52,7 +52,7 @@ impl Mesh {
 
     fn flip_check(&self, h: HalfEdgeId) -> Result<(), FlipError> {
         let (c, d) = (self.opposite(h), self.opposite(self.twin(h)));
-        if c == d || self.halfedge(c, d).is_some() {
+        if c == d || self.has_edge(c, d) {
             Err(FlipError::EdgeExists { c, d })
         } else {
             Ok(())

@@ -19,6 +19,7 @@ mod connectivity;
 mod error;
 mod flip;
 mod iter;
+mod remove;
 mod split;
 pub mod topology;
 mod union_find;
@@ -29,7 +30,7 @@ mod fixtures;
 mod proptests;
 
 pub use connectivity::Mesh;
-pub use error::{FlipError, MeshError, SplitError};
+pub use error::{FlipError, MeshError, RemoveError, SplitError};
 pub use iter::{Edges, Link, Outgoing, StarFaces};
 pub use topology::{analyze, TopologyReport};
 

@@ -10,6 +10,7 @@ enum Op {
     SplitEdge(u32),
     Flip(u32),
     FlipAndBack(u32),
+    Remove(u32),
 }
 
 fn op() -> impl Strategy<Value = Op> {
@@ -18,6 +19,7 @@ fn op() -> impl Strategy<Value = Op> {
         2 => any::<u32>().prop_map(Op::SplitEdge),
         4 => any::<u32>().prop_map(Op::Flip),
         1 => any::<u32>().prop_map(Op::FlipAndBack),
+        2 => any::<u32>().prop_map(Op::Remove),
     ]
 }
 
@@ -66,6 +68,19 @@ fn apply(m: &mut Mesh, op: &Op) -> Result<(), TestCaseError> {
                 prop_assert_eq!(canonical_faces(m), before);
             }
         }
+        Op::Remove(s) => {
+            let v = s % m.n_vertices() as u32;
+            let (faces, degree) = (m.n_faces(), m.degree(v));
+            match m.remove_vertex(v) {
+                Ok(r) => {
+                    prop_assert_eq!(degree, 3);
+                    prop_assert!(m.is_isolated(v));
+                    prop_assert_eq!(m.n_faces(), faces - 2);
+                    prop_assert!(r.moved.iter().all(|&(_, new)| (new as usize) < m.n_faces()));
+                }
+                Err(_) => prop_assert!(degree != 3 || faces == 4),
+            }
+        }
     }
     Ok(())
 }
@@ -82,6 +97,12 @@ fn assert_sphere(m: &Mesh) -> Result<(), TestCaseError> {
     prop_assert_eq!((m.n_edges(), m.n_faces()), (r.edges, r.faces));
     for h in 0..m.n_halfedges() as HalfEdgeId {
         prop_assert_eq!(m.halfedge(m.origin(h), m.target(h)), Some(h));
+    }
+    let n = m.n_vertices() as u32;
+    for a in 0..n.min(12) {
+        for b in 0..n {
+            prop_assert_eq!(m.has_edge(a, b), m.halfedge(a, b).is_some(), "{}-{}", a, b);
+        }
     }
     Ok(())
 }

@@ -11,6 +11,7 @@ pub mod oracle;
 mod pipeline;
 pub mod progress;
 pub mod reorder;
+mod repair;
 pub mod tetrahedron;
 pub mod visibility;
 

@@ -79,6 +79,18 @@ fn legal_in_overlay(mesh: &Mesh, pos: &[Point], oracle: &ContactOracle, h: HalfE
     oracle.is_free_in_overlay(pos, t1, &old) && oracle.is_free_in_overlay(pos, t2, &old)
 }
 
+/// Whether flipping the edge of `h` keeps the mesh embedded (exact, snapshot and overlay).
+pub(super) fn flip_is_legal(
+    mesh: &Mesh,
+    pos: &[Point],
+    oracle: &ContactOracle,
+    h: HalfEdgeId,
+) -> bool {
+    mesh.can_flip(h)
+        && legal_in_snapshot(mesh, pos, oracle, h)
+        && legal_in_overlay(mesh, pos, oracle, h)
+}
+
 fn edge_key(mesh: &Mesh, h: HalfEdgeId) -> (u32, u32) {
     let (a, b) = (mesh.origin(h), mesh.target(h));
     (a.min(b), a.max(b))

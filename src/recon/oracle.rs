@@ -53,6 +53,14 @@ impl ContactOracle {
             .insert(f, Triangle::from_ids(pos, mesh.face(f)));
     }
 
+    /// Records that face id `f` no longer exists (a removal dropped it).
+    pub fn forget(&mut self, f: FaceId) {
+        if let Some(c) = self.changed.get_mut(f as usize) {
+            *c = true;
+        }
+        self.overlay.remove(f);
+    }
+
     /// Appends the current faces whose boxes may overlap `lo..hi` (snapshot and overlay).
     pub fn faces_near(&self, lo: &Point, hi: &Point, out: &mut Vec<FaceId>) {
         let start = out.len();
@@ -152,7 +160,7 @@ impl Overlay {
         }
     }
 
-    fn insert(&mut self, id: FaceId, t: Triangle) {
+    fn remove(&mut self, id: FaceId) {
         if let Some((_, old)) = self.faces.remove(&id) {
             match old {
                 Some(r) => Self::for_cells(&r, |k| {
@@ -163,6 +171,10 @@ impl Overlay {
                 None => self.big.retain(|&f| f != id),
             }
         }
+    }
+
+    fn insert(&mut self, id: FaceId, t: Triangle) {
+        self.remove(id);
         let r = self.range(&t);
         if Self::span(&r) > MAX_CELLS_PER_FACE {
             self.big.push(id);

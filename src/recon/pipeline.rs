@@ -16,6 +16,7 @@ use super::optimize::{optimize, FlipStats, OptimizeSettings, Optimizer};
 use super::oracle::ContactOracle;
 use super::progress::Progress;
 use super::reorder::{coarse_levels, insertion_order, Order};
+use super::repair::{repair, RepairStats};
 use super::tetrahedron::initial_tetrahedron;
 pub use super::visibility::Ranking;
 use super::ReconError;
@@ -48,6 +49,9 @@ pub struct ReconOptions {
     pub merge_tol: f64,
     /// How sites of one visibility kind are ranked (the thesis: summed vertex distance).
     pub ranking: Ranking,
+    /// Take out and re-insert the points around edges far longer than the local spacing
+    /// (not in the thesis; `false` is its plain variant).
+    pub repair: bool,
 }
 
 impl Default for ReconOptions {
@@ -61,6 +65,7 @@ impl Default for ReconOptions {
             mefa_depth: 4,
             merge_tol: 1e-9,
             ranking: Ranking::Spread,
+            repair: true,
         }
     }
 }
@@ -99,6 +104,8 @@ pub struct ReconReport {
     pub energy_after: f64,
     /// Flip counters over the whole run.
     pub flips: FlipStats,
+    /// What the repair stage did.
+    pub repair: RepairStats,
     /// Per stage.
     pub stages: Vec<StageReport>,
     /// Closed 2-manifold of genus 0 (always true for a returned mesh).
@@ -245,6 +252,12 @@ pub fn reconstruct(
         optimize(&mut mesh, &pos, &mut oracle, settings, None, &mut flips)?;
         Ok(((), flips.rounds - before, 0))
     })?;
+    if opts.repair {
+        report.repair = stage(&mut report, "repair", || {
+            let r = repair(&mut mesh, &pos, &mut oracle, settings, &mut flips)?;
+            Ok((r, r.passes, r.reinserted))
+        })?;
+    }
     report.energy_after = settings.criterion.energy(&mesh, &pos);
     report.flips = flips;
 
