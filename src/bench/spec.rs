@@ -644,6 +644,21 @@ fn parse_recon(keys: &mut Keys) -> Result<ReconOptions, SpecError> {
 mod tests {
     use super::*;
 
+    #[test]
+    fn every_shipped_suite_parses() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/bench");
+        let mut seen = 0;
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "toml") {
+                let text = std::fs::read_to_string(&path).unwrap();
+                Suite::parse(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+                seen += 1;
+            }
+        }
+        assert!(seen >= 4, "only {seen} suites in {}", dir.display());
+    }
+
     const GOOD: &str = r#"
         name = "t"
         timeout = 12.5

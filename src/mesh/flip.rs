@@ -7,6 +7,16 @@
 
 use super::{FlipError, HalfEdgeId, Mesh, VertexId};
 
+/// What [`Mesh::unflip`] needs: the six half-edge slots of the quadrilateral with their
+/// origins and twins, and the star anchors of its four vertices, as before the flip.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FlipUndo {
+    slots: [HalfEdgeId; 6],
+    origins: [VertexId; 6],
+    twins: [HalfEdgeId; 6],
+    outs: [(VertexId, HalfEdgeId); 4],
+}
+
 impl Mesh {
     /// Whether [`flip`](Self::flip) would succeed, i.e. `c-d` is not yet an edge.
     pub fn can_flip(&self, h: HalfEdgeId) -> bool {
@@ -48,6 +58,42 @@ impl Mesh {
         self.pair(tp, y_ad); // a->d
         self.set_out([(a, tp), (b, hp), (c, h), (d, t)]);
         Ok(h)
+    }
+
+    /// Flips like [`flip`](Self::flip) and returns what [`unflip`](Self::unflip) needs to
+    /// restore the mesh exactly, ids included (a second flip restores the triangles but swaps
+    /// the two face ids, which searches holding half-edge ids cannot afford).
+    pub fn flip_undoable(&mut self, h: HalfEdgeId) -> Result<FlipUndo, FlipError> {
+        self.flip_check(h)?;
+        let t = self.twin(h);
+        let slots = [h, self.next(h), self.prev(h), t, self.next(t), self.prev(t)];
+        let mut undo = FlipUndo {
+            slots,
+            origins: slots.map(|e| self.origin[e as usize]),
+            twins: slots.map(|e| self.twin[e as usize]),
+            outs: [(0, 0); 4],
+        };
+        undo.outs = [slots[0], slots[1], slots[2], slots[5]].map(|e| {
+            let v = self.origin[e as usize];
+            (v, self.out[v as usize])
+        });
+        self.flip(h)?;
+        Ok(undo)
+    }
+
+    /// Restores the mesh as it was before the flip `undo` came from; flips made after it
+    /// must have been undone first.
+    pub fn unflip(&mut self, undo: &FlipUndo) {
+        for i in 0..6 {
+            let e = undo.slots[i] as usize;
+            self.origin[e] = undo.origins[i];
+        }
+        for i in 0..6 {
+            self.pair(undo.slots[i], undo.twins[i]);
+        }
+        for (v, o) in undo.outs {
+            self.out[v as usize] = o;
+        }
     }
 
     fn flip_check(&self, h: HalfEdgeId) -> Result<(), FlipError> {
@@ -109,6 +155,26 @@ mod tests {
                 assert_eq!(m.flip(g), Ok(g));
                 m.check().unwrap();
                 assert_eq!(canonical_faces(&m), canonical_faces(&base));
+            }
+        }
+    }
+
+    #[test]
+    fn unflip_restores_everything_including_ids() {
+        for base in all_fixtures() {
+            for h in 0..base.n_halfedges() as HalfEdgeId {
+                let mut m = base.clone();
+                let Ok(u) = m.flip_undoable(h) else { continue };
+                m.check().unwrap();
+                // A second, nested flip undone first.
+                let inner = (0..m.n_halfedges() as HalfEdgeId)
+                    .find_map(|g| m.clone().flip_undoable(g).ok().map(|_| g));
+                if let Some(g) = inner {
+                    let w = m.flip_undoable(g).unwrap();
+                    m.unflip(&w);
+                }
+                m.unflip(&u);
+                assert_eq!(m, base);
             }
         }
     }

@@ -31,6 +31,7 @@ mod proptests;
 
 pub use connectivity::Mesh;
 pub use error::{FlipError, MeshError, RemoveError, SplitError};
+pub use flip::FlipUndo;
 pub use iter::{Edges, Link, Outgoing, StarFaces};
 pub use topology::{analyze, TopologyReport};
 

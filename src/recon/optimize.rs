@@ -218,6 +218,11 @@ fn efa(
 /// One MEFA pass over `edges`: for each, the best sequence of up to `depth` flips (e, then
 /// distinct edges of the quadrilateral around e'), applied if it lowers the energy and its
 /// final triangles are all legal. Returns the neighbourhoods of the applied sequences.
+///
+/// The searches run in parallel, each on its thread's copy of the mesh (a search flips and
+/// flips back, so it cannot share the live mesh); the sequences found are then replayed on
+/// the live mesh best first, each re-evaluated there, since an earlier one may have changed
+/// its neighbourhood, and kept only if it still gains and its triangles are legal.
 fn mefa_pass(
     mesh: &mut Mesh,
     pos: &[Point],
@@ -228,91 +233,90 @@ fn mefa_pass(
 ) -> Vec<(u32, u32)> {
     edges.sort_unstable();
     edges.dedup();
-    let mut changed = Vec::new();
-    for (a, b) in edges {
-        let Some(h) = mesh.halfedge(a, b) else {
-            continue;
-        };
-        if !mesh.can_flip(h) {
-            continue;
-        }
-        stats.tried += 1;
-        let mut path = Vec::new();
-        let mut best = (gain_threshold(mesh, pos, h), Vec::new());
-        let mut shuffled = Vec::new();
-        search(
-            mesh,
-            pos,
-            settings,
-            h,
-            0.0,
-            &mut path,
-            &mut best,
-            &mut shuffled,
-        );
-        // Flipping back restores the triangles but may swap which face id holds which, so
-        // the oracle must learn the current geometry of every face the search went through.
-        touch_all(mesh, pos, oracle, &mut shuffled);
-        if best.1.is_empty() {
-            continue;
-        }
-        // Apply the sequence, then check every face it produced.
-        let paranoid_before =
-            super::oracle::paranoid().then(|| settings.criterion.energy(mesh, pos));
-        let mut undo = Vec::new();
-        let mut faces = Vec::new();
-        for &(x, y) in &best.1 {
-            let h = mesh
-                .halfedge(x, y)
-                .expect("the sequence was flippable in search");
-            let h = mesh.flip(h).expect("the sequence was flippable in search");
-            undo.push(edge_key(mesh, h));
-            faces.push(mesh.face_of(h));
-            faces.push(mesh.face_of(mesh.twin(h)));
-        }
-        faces.sort_unstable();
-        faces.dedup();
-        if let Some(e0) = paranoid_before {
-            let e1 = settings.criterion.energy(mesh, pos);
-            assert!(
-                (e1 - e0 - best.0).abs() < 1e-7 * (1.0 + e0),
-                "MEFA sequence {:?}: predicted {} but energy changed by {}",
-                best.1,
-                best.0,
-                e1 - e0
-            );
-        }
-        if sequence_is_legal(mesh, pos, oracle, &faces) {
-            stats.applied += best.1.len() as u64;
-            for &f in &faces {
-                oracle.touch(mesh, pos, f);
-            }
-            for &(x, y) in &undo {
-                if let Some(h) = mesh.halfedge(x, y) {
-                    neighbourhood(mesh, h, &mut changed);
+    stats.tried += edges.len() as u64;
+    let frozen: &Mesh = mesh;
+    let mut found: Vec<(f64, Vec<(u32, u32)>)> = edges
+        .par_iter()
+        .with_min_len(256)
+        .map_init(
+            || frozen.clone(),
+            |copy, &(a, b)| {
+                let h = copy.halfedge(a, b)?;
+                if !copy.can_flip(h) {
+                    return None;
                 }
-            }
-        } else {
-            stats.illegal += 1;
-            for &(x, y) in undo.iter().rev() {
-                let h = mesh.halfedge(x, y).expect("just created");
-                mesh.flip(h)
-                    .expect("flipping back restores the previous edge");
-            }
-            touch_all(mesh, pos, oracle, &mut faces);
-        }
-        super::oracle::paranoid_check(mesh, pos, "mefa sequence");
+                let mut best = (gain_threshold(copy, pos, h), Vec::new());
+                search(copy, pos, settings, h, 0.0, &mut Vec::new(), &mut best);
+                (!best.1.is_empty()).then_some(best)
+            },
+        )
+        .flatten()
+        .collect();
+    found.sort_by(|x, y| x.0.total_cmp(&y.0).then_with(|| x.1.cmp(&y.1)));
+    let mut changed = Vec::new();
+    for (_, sequence) in found {
+        replay(mesh, pos, oracle, settings, &sequence, stats, &mut changed);
     }
     changed
 }
 
-fn touch_all(mesh: &Mesh, pos: &[Point], oracle: &mut ContactOracle, faces: &mut Vec<u32>) {
+/// Applies `sequence` (edges by endpoints) to the live mesh if it is still flippable, still
+/// lowers the energy and makes only legal triangles; otherwise leaves the mesh as it was.
+fn replay(
+    mesh: &mut Mesh,
+    pos: &[Point],
+    oracle: &mut ContactOracle,
+    settings: OptimizeSettings,
+    sequence: &[(u32, u32)],
+    stats: &mut FlipStats,
+    changed: &mut Vec<(u32, u32)>,
+) {
+    let paranoid_before = super::oracle::paranoid().then(|| settings.criterion.energy(mesh, pos));
+    let mut threshold = None;
+    let (mut total, mut undo, mut faces) = (0.0, Vec::new(), Vec::<u32>::new());
+    for &(x, y) in sequence {
+        let Some(h) = mesh.halfedge(x, y).filter(|&h| mesh.can_flip(h)) else {
+            break;
+        };
+        threshold.get_or_insert_with(|| gain_threshold(mesh, pos, h));
+        total += settings.criterion.flip_delta(mesh, pos, h);
+        undo.push(mesh.flip_undoable(h).expect("can_flip was checked"));
+        faces.push(mesh.face_of(h));
+        faces.push(mesh.face_of(mesh.twin(h)));
+    }
     faces.sort_unstable();
     faces.dedup();
-    for &f in faces.iter() {
-        oracle.touch(mesh, pos, f);
+    if let Some(e0) = paranoid_before {
+        let e1 = settings.criterion.energy(mesh, pos);
+        assert!(
+            (e1 - e0 - total).abs() < 1e-7 * (1.0 + e0),
+            "MEFA sequence {sequence:?}: predicted {total} but energy changed by {}",
+            e1 - e0
+        );
     }
-    faces.clear();
+    let complete = undo.len() == sequence.len();
+    let gains = threshold.is_some_and(|t| total < t);
+    if complete && gains && sequence_is_legal(mesh, pos, oracle, &faces) {
+        stats.applied += sequence.len() as u64;
+        for &f in &faces {
+            oracle.touch(mesh, pos, f);
+        }
+        // The new edges and their quadrilaterals: every edge of the faces the sequence made.
+        for &f in &faces {
+            for h in 3 * f..3 * f + 3 {
+                changed.push(edge_key(mesh, h));
+            }
+        }
+    } else {
+        if complete && gains {
+            stats.illegal += 1;
+        }
+        // Exactly as before, ids included, so the oracle has nothing to learn.
+        for u in undo.iter().rev() {
+            mesh.unflip(u);
+        }
+    }
+    super::oracle::paranoid_check(mesh, pos, "mefa sequence");
 }
 
 fn sequence_is_legal(mesh: &Mesh, pos: &[Point], oracle: &ContactOracle, faces: &[u32]) -> bool {
@@ -335,10 +339,10 @@ fn sequence_is_legal(mesh: &Mesh, pos: &[Point], oracle: &ContactOracle, faces: 
     true
 }
 
-#[allow(clippy::too_many_arguments)]
 /// Depth-first search over flip sequences starting with the edge of `h`; records in `best`
-/// the sequence (as edge endpoints, in order) with the lowest total delta. Leaves the mesh as
-/// it found it.
+/// the sequence (as edge endpoints, in order) with the lowest total delta. Leaves the mesh
+/// exactly as it found it (ids included, so the half-edges of the quadrilateral stay valid
+/// across the recursion).
 fn search(
     mesh: &mut Mesh,
     pos: &[Point],
@@ -347,15 +351,15 @@ fn search(
     total: f64,
     path: &mut Vec<(u32, u32)>,
     best: &mut (f64, Vec<(u32, u32)>),
-    shuffled: &mut Vec<u32>,
 ) {
     let key = (mesh.origin(h), mesh.target(h));
-    let delta = settings.criterion.flip_delta(mesh, pos, h);
-    let h = mesh.flip(h).expect("caller checked can_flip");
-    shuffled.extend([mesh.face_of(h), mesh.face_of(mesh.twin(h))]);
-    let made = (mesh.origin(h), mesh.target(h));
+    let Ok(undo) = mesh.flip_undoable(h) else {
+        return;
+    };
+    // The flip's delta is minus that of flipping straight back, which is computed on the
+    // flipped mesh, so no second edge-existence walk is needed.
+    let total = total - settings.criterion.flip_delta(mesh, pos, h);
     path.push(key);
-    let total = total + delta;
     if total < best.0 {
         *best = (total, path.clone());
     }
@@ -363,28 +367,16 @@ fn search(
         // The quadrilateral around the edge just made (for depth 2 these are the thesis'
         // e_i adjacent to e'; deeper sequences continue from the latest edge).
         let t = mesh.twin(h);
-        let quad: Vec<(u32, u32)> = [mesh.next(h), mesh.prev(h), mesh.next(t), mesh.prev(t)]
-            .iter()
-            .map(|&e| (mesh.origin(e), mesh.target(e)))
-            .collect();
-        for (x, y) in quad {
-            if path
+        for e in [mesh.next(h), mesh.prev(h), mesh.next(t), mesh.prev(t)] {
+            let (x, y) = (mesh.origin(e), mesh.target(e));
+            if !path
                 .iter()
                 .any(|&(p, q)| (p, q) == (x, y) || (p, q) == (y, x))
             {
-                continue;
-            }
-            if let Some(e) = mesh.halfedge(x, y) {
-                if mesh.can_flip(e) {
-                    search(mesh, pos, settings, e, total, path, best, shuffled);
-                }
+                search(mesh, pos, settings, e, total, path, best);
             }
         }
     }
     path.pop();
-    let back = mesh
-        .halfedge(made.0, made.1)
-        .expect("restored by the recursion");
-    mesh.flip(back)
-        .expect("flipping back restores the previous edge");
+    mesh.unflip(&undo);
 }
