@@ -2,7 +2,7 @@
 //! meshes (scripts/fetch-cgal-data.sh).
 
 mod common;
-use common::{run_err, run_ok, write_xyz};
+use common::{reconstruct_and_eval, run_err, run_ok, write_xyz};
 
 use std::path::{Path, PathBuf};
 
@@ -307,24 +307,7 @@ fn sample_then_reconstruct_then_eval_against_the_source() {
     assert!(out.contains("points"), "{out}");
     let n = std::fs::read_to_string(&pts).unwrap().lines().count();
     assert!(n > 300, "{n} points");
-    let mesh = dir.path().join("mesh.ply");
-    run_ok(&[
-        "reconstruct",
-        pts.to_str().unwrap(),
-        "-o",
-        mesh.to_str().unwrap(),
-        "--quiet",
-    ]);
-    let e: serde_json::Value = serde_json::from_str(&run_ok(&[
-        "eval",
-        mesh.to_str().unwrap(),
-        "--truth",
-        truth.to_str().unwrap(),
-        "--points",
-        pts.to_str().unwrap(),
-        "--json",
-    ]))
-    .unwrap();
+    let e = reconstruct_and_eval(&pts, &truth, &dir.path().join("mesh.ply"));
     assert_eq!(e["genus"], 0);
     assert_eq!(e["self_intersections"], 0);
     assert_eq!(e["points_as_vertices"], 1.0);

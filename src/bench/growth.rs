@@ -17,6 +17,17 @@ fn ordered_methods(rows: &[Row]) -> Vec<&str> {
     out
 }
 
+/// A ratio with two significant digits at most: 0.35×, 2.4×, 88×.
+fn times(r: f64) -> String {
+    if r < 1.0 {
+        format!("{r:.2}×")
+    } else if r < 10.0 {
+        format!("{r:.1}×")
+    } else {
+        format!("{r:.0}×")
+    }
+}
+
 fn exponent(points: &[(f64, f64)]) -> String {
     loglog_slope(points).map_or("—".into(), |f| format!("{:.2}", f.slope))
 }
@@ -90,7 +101,7 @@ pub fn growth_section(rows: &[Row]) -> Option<String> {
                 |m| match ok.iter().find(|r| r.method == *m && r.dataset == d) {
                     Some(r) => {
                         let t = r.seconds.map_or("—".into(), |t| match base {
-                            Some(b) if b > 0.0 => format!("{t:.3} ({:.0}×)", t / b),
+                            Some(b) if b > 0.0 => format!("{t:.3} ({})", times(t / b)),
                             _ => format!("{t:.3}"),
                         });
                         let mem = r
@@ -136,7 +147,7 @@ mod tests {
         assert!(s.contains("| carcase | 1.00 | 1.00 | 2 |"), "{s}");
         assert!(s.contains("| afsr | 0.60 | 1.00 | 2 |"), "{s}");
         assert!(
-            s.contains("| s10k | 10000 | 2.000 | 10.000 (5×) | 100 |"),
+            s.contains("| s10k | 10000 | 2.000 | 10.000 (5.0×) | 100 |"),
             "{s}"
         );
     }

@@ -21,7 +21,7 @@ use super::render::{render, write_png};
 use super::spec::{criterion_name, MethodKind, MethodSpec, Suite};
 use crate::eval::evaluate;
 use crate::io;
-use crate::recon::{Batch, Optimizer, Order};
+use crate::recon::{Batch, Optimizer, Order, Ranking};
 
 /// How to run a suite.
 #[derive(Clone, Debug)]
@@ -189,6 +189,12 @@ pub fn job_args(method: &MethodSpec, input: &Path, output: &Path, report: &Path)
             };
             a.extend(["--order".into(), order.into()]);
             a.extend(["--seed".into(), o.seed.to_string()]);
+            if o.ranking == Ranking::Distance {
+                a.extend(["--ranking".into(), "distance".into()]);
+            }
+            if !o.repair {
+                a.push("--no-repair".into());
+            }
             a
         }
         _ => vec![

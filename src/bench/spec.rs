@@ -29,7 +29,7 @@ use std::fmt;
 
 use crate::data::Axis;
 use crate::geometry::criteria::Criterion;
-use crate::recon::{Batch, Optimizer, Order, ReconOptions};
+use crate::recon::{Batch, Optimizer, Order, Ranking, ReconOptions};
 
 /// A suite that failed to parse or check, with a message naming the key.
 #[derive(Debug, thiserror::Error)]
@@ -186,7 +186,14 @@ impl MethodKind {
                     Order::Random => format!("random{}", o.seed),
                     Order::Coarse => "coarse".to_string(),
                 };
-                format!("{}/{opt}/{batch}/{order}", criterion_name(o.criterion))
+                let mut s = format!("{}/{opt}/{batch}/{order}", criterion_name(o.criterion));
+                if o.ranking == Ranking::Distance {
+                    s.push_str("/distance");
+                }
+                if !o.repair {
+                    s.push_str("/no-repair");
+                }
+                s
             }
             _ => String::new(),
         }
@@ -303,6 +310,17 @@ impl<'a> Keys<'a> {
             Some(v) => err(
                 &self.key(k),
                 format!("expected a number, found {}", kind(v)),
+            ),
+        }
+    }
+
+    fn boolean(&mut self, k: &'static str) -> Result<Option<bool>, SpecError> {
+        match self.get(k) {
+            None => Ok(None),
+            Some(toml::Value::Boolean(b)) => Ok(Some(*b)),
+            Some(v) => err(
+                &self.key(k),
+                format!("expected true or false, found {}", show(v)),
             ),
         }
     }
@@ -637,6 +655,21 @@ fn parse_recon(keys: &mut Keys) -> Result<ReconOptions, SpecError> {
     if let Some(s) = keys.uint("seed")? {
         o.seed = s;
     }
+    if let Some(c) = keys.string("ranking")? {
+        o.ranking = match c.as_str() {
+            "spread" => Ranking::Spread,
+            "distance" => Ranking::Distance,
+            _ => {
+                return err(
+                    &keys.key("ranking"),
+                    format!("unknown ranking {c:?}; expected spread or distance"),
+                )
+            }
+        };
+    }
+    if let Some(r) = keys.boolean("repair")? {
+        o.repair = r;
+    }
     Ok(o)
 }
 
@@ -688,6 +721,8 @@ mod tests {
         name = "carcase-d2"
         mefa_depth = 2
         batch = 16
+        ranking = "distance"
+        repair = false
         [[method]]
         kind = "hull"
     "#;
@@ -736,7 +771,10 @@ mod tests {
         );
         assert_eq!(s.methods[0].name, "carcase");
         assert_eq!(s.methods[1].name, "carcase-d2");
-        assert_eq!(s.methods[1].kind.options(), "mean/mefa2/b16/thesis");
+        assert_eq!(
+            s.methods[1].kind.options(),
+            "mean/mefa2/b16/thesis/distance/no-repair"
+        );
         assert!(matches!(s.methods[2].kind, MethodKind::Hull));
     }
 

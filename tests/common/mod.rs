@@ -35,3 +35,25 @@ pub fn write_xyz(path: &Path, pts: &[[f64; 3]]) {
         .collect();
     std::fs::write(path, text).unwrap();
 }
+
+/// Reconstructs `points` into `out` with the defaults and returns `carcase eval --json` of
+/// the result against `truth`.
+pub fn reconstruct_and_eval(points: &Path, truth: &Path, out: &Path) -> serde_json::Value {
+    run_ok(&[
+        "reconstruct",
+        points.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    serde_json::from_str(&run_ok(&[
+        "eval",
+        out.to_str().unwrap(),
+        "--truth",
+        truth.to_str().unwrap(),
+        "--points",
+        points.to_str().unwrap(),
+        "--json",
+    ]))
+    .unwrap()
+}
