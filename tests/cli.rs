@@ -148,6 +148,15 @@ fn bad_input_is_a_clear_error_and_writes_nothing() {
         );
         assert!(!out.exists(), "{name}: no output on failure");
     }
+    let missing = dir.path().join("missing.xyz");
+    let err = run_err(&[
+        "reconstruct",
+        missing.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(err.contains("missing.xyz"), "{err}");
+    assert_eq!(err.matches("No such file").count(), 1, "said once: {err}");
     assert_eq!(
         std::fs::read_dir(dir.path())
             .unwrap()

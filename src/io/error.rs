@@ -102,13 +102,14 @@ pub enum IoError {
         message: String,
     },
     /// The operating system failed to read or write the file.
-    #[error("{}: {source}", .path.display())]
+    // The OS error is in the message and deliberately not a `source`: reporters that print
+    // the chain (`{:#}`) would say it twice.
+    #[error("{}: {error}", .path.display())]
     Io {
         /// The file.
         path: PathBuf,
         /// The underlying error.
-        #[source]
-        source: std::io::Error,
+        error: std::io::Error,
     },
 }
 
@@ -161,10 +162,10 @@ impl IoError {
         }
     }
 
-    pub(crate) fn io(path: &Path, source: std::io::Error) -> Self {
+    pub(crate) fn io(path: &Path, error: std::io::Error) -> Self {
         IoError::Io {
             path: path.to_owned(),
-            source,
+            error,
         }
     }
 

@@ -57,6 +57,9 @@ pub struct OptimizeSettings<'a> {
     pub depth: usize,
 }
 
+/// MEFA passes over fewer edges than this search sequentially on the live mesh.
+const PARALLEL_MEFA: usize = 1024;
+
 /// The two triangles a flip makes.
 type FlipTriangles = ([u32; 3], [u32; 3]);
 
@@ -234,24 +237,25 @@ fn mefa_pass(
     edges.sort_unstable();
     edges.dedup();
     stats.tried += edges.len() as u64;
-    let frozen: &Mesh = mesh;
-    let mut found: Vec<(f64, Vec<(u32, u32)>)> = edges
-        .par_iter()
-        .with_min_len(256)
-        .map_init(
-            || frozen.clone(),
-            |copy, &(a, b)| {
-                let h = copy.halfedge(a, b)?;
-                if !copy.can_flip(h) {
-                    return None;
-                }
-                let mut best = (gain_threshold(copy, pos, h), Vec::new());
-                search(copy, pos, settings, h, 0.0, &mut Vec::new(), &mut best);
-                (!best.1.is_empty()).then_some(best)
-            },
-        )
-        .flatten()
-        .collect();
+    let best_from = |m: &mut Mesh, (a, b): (u32, u32)| {
+        let h = m.halfedge(a, b)?;
+        let mut best = (gain_threshold(m, pos, h), Vec::new());
+        search(m, pos, settings, h, 0.0, &mut Vec::new(), &mut best);
+        (!best.1.is_empty()).then_some(best)
+    };
+    // A copy costs O(n); the small passes after each insertion batch search in place (the
+    // search restores the mesh exactly), so a pass never costs more than its own edges.
+    let mut found: Vec<(f64, Vec<(u32, u32)>)> = if edges.len() < PARALLEL_MEFA {
+        edges.iter().filter_map(|&e| best_from(mesh, e)).collect()
+    } else {
+        let frozen: &Mesh = mesh;
+        edges
+            .par_iter()
+            .with_min_len(PARALLEL_MEFA / 4)
+            .map_init(|| frozen.clone(), |copy, &e| best_from(copy, e))
+            .flatten()
+            .collect()
+    };
     found.sort_by(|x, y| x.0.total_cmp(&y.0).then_with(|| x.1.cmp(&y.1)));
     let mut changed = Vec::new();
     for (_, sequence) in found {
