@@ -34,6 +34,11 @@ const SPACING_NEIGHBOUR: usize = 8;
 const LONG: f64 = 2.0;
 /// An edge's middle is crowded when a point lies within this fraction of its half-length.
 const CROWDED: f64 = 0.75;
+/// Points taken out per pass: a quarter of them, at most this many. Regions of a few thousand
+/// points re-grow well and keep a refused pass cheap on large inputs (bunny00's 37,706
+/// vertices: 14.3 ‰ uncapped, 4.0 ‰ at 8,192, 0.96 ‰ at 4,096, 21 ‰ at 2,048; a 100k-point
+/// sphere's repair took 29 s instead of 94 s).
+const MAX_REGION: usize = 4096;
 /// Refused passes after which repair gives up; together with taking out at most as many
 /// points as there are in all, this bounds repair to about the cost of one more completion.
 const MAX_REFUSED: usize = 3;
@@ -244,7 +249,7 @@ pub fn repair(
         long_edges_after: long.len() as u64,
         ..Default::default()
     };
-    let budget = (pos.len() / 4).max(64);
+    let budget = (pos.len() / 4).clamp(64, MAX_REGION);
     let mut energy = settings.criterion.energy(mesh, pos);
     // Vertices of regions whose pass was refused: left alone from then on.
     let mut blocked = vec![false; pos.len()];
