@@ -147,7 +147,7 @@ pub fn read_sidecar(output: &Path) -> Option<Sidecar> {
 /// Writes the sidecar of `output` atomically.
 pub fn write_sidecar(output: &Path, sidecar: &Sidecar) -> std::io::Result<()> {
     let text = serde_json::to_string_pretty(sidecar).map_err(std::io::Error::other)?;
-    super::report::write_atomic(&sidecar_path(output), text.as_bytes())
+    crate::io::write_bytes_atomically(&sidecar_path(output), text.as_bytes())
 }
 
 #[cfg(test)]

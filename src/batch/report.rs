@@ -10,7 +10,7 @@
 //! values; fields are quoted as RFC 4180 says. The JSON holds the same records plus the
 //! settings, fingerprint, shard, limits, totals and wall time.
 
-use std::io::Write;
+use crate::io::write_bytes_atomically;
 use std::path::{Path, PathBuf};
 
 use super::record::{FileRecord, Status};
@@ -116,9 +116,9 @@ impl BatchReport {
     pub fn write(&self, out_dir: &Path) -> std::io::Result<(PathBuf, PathBuf)> {
         std::fs::create_dir_all(out_dir)?;
         let (csv, json) = report_paths(out_dir, self.shard);
-        write_atomic(&csv, csv_text(&self.files).as_bytes())?;
+        write_bytes_atomically(&csv, csv_text(&self.files).as_bytes())?;
         let text = serde_json::to_string_pretty(self).map_err(std::io::Error::other)?;
-        write_atomic(&json, text.as_bytes())?;
+        write_bytes_atomically(&json, text.as_bytes())?;
         Ok((csv, json))
     }
 }
@@ -175,28 +175,6 @@ pub fn csv_field(s: &str) -> String {
     } else {
         s.to_owned()
     }
-}
-
-/// Writes `bytes` to `path` atomically: a hidden temporary file in the same folder, synced,
-/// then renamed over `path`.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let mut builder = tempfile::Builder::new();
-    builder.prefix(".carcase-").suffix(".tmp");
-    // The permissions of an ordinary new file (the umask applies), not tempfile's 0600.
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        builder.permissions(std::fs::Permissions::from_mode(0o666));
-    }
-    let mut tmp = builder.tempfile_in(dir)?;
-    tmp.write_all(bytes)?;
-    tmp.as_file().sync_all()?;
-    tmp.persist(path).map_err(|e| e.error)?;
-    Ok(())
 }
 
 #[cfg(test)]

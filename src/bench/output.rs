@@ -6,7 +6,6 @@
 //! `plots/mean_distance.svg` (per data set and method, log scale) and `plots/time.svg`
 //! (time against n, log–log, one fitted slope per method).
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use serde_json::json;
@@ -16,17 +15,14 @@ use super::markdown::{report, RunFacts};
 use super::record::{Row, Status};
 use super::svg::{bar_chart, loglog_chart, Bars};
 
-/// Writes `text` to `path` atomically.
+/// Writes `text` to `path` atomically, creating its folder.
 pub fn write_atomic(path: &Path, text: &str) -> std::io::Result<()> {
     let dir = path
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
     std::fs::create_dir_all(dir)?;
-    let mut tmp = tempfile::NamedTempFile::new_in(dir)?;
-    tmp.write_all(text.as_bytes())?;
-    tmp.persist(path).map_err(|e| e.error)?;
-    Ok(())
+    crate::io::write_bytes_atomically(path, text.as_bytes())
 }
 
 fn ordered<'a>(names: impl Iterator<Item = &'a str>) -> Vec<String> {

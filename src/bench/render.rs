@@ -148,26 +148,19 @@ fn signed_volume(mesh: &IndexedMesh) -> f64 {
 
 /// Writes `image` as a PNG file, atomically.
 pub fn write_png(path: &Path, image: &Image) -> std::io::Result<()> {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let tmp = tempfile::NamedTempFile::new_in(dir)?;
-    {
-        let mut encoder = png::Encoder::new(
-            std::io::BufWriter::new(tmp.as_file()),
-            image.width,
-            image.height,
-        );
-        encoder.set_color(png::ColorType::Rgb);
-        encoder.set_depth(png::BitDepth::Eight);
-        let mut writer = encoder.write_header().map_err(std::io::Error::other)?;
-        writer
-            .write_image_data(&image.rgb)
-            .map_err(std::io::Error::other)?;
-    }
-    tmp.persist(path).map_err(|e| e.error)?;
-    Ok(())
+    crate::io::write_atomically(
+        path,
+        |out| {
+            let mut encoder = png::Encoder::new(out, image.width, image.height);
+            encoder.set_color(png::ColorType::Rgb);
+            encoder.set_depth(png::BitDepth::Eight);
+            let mut writer = encoder.write_header().map_err(std::io::Error::other)?;
+            writer
+                .write_image_data(&image.rgb)
+                .map_err(std::io::Error::other)
+        },
+        |e| e,
+    )
 }
 
 #[cfg(test)]

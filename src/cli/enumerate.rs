@@ -1,9 +1,8 @@
 //! `carcase enumerate N`: the combinatorial triangulations of thesis Part I, listed in
 //! plantri's planar code or as face lists, or counted.
 
-use std::fs::File;
 use std::io::{self, BufWriter, Write};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
 use carcase::enumerate::{
@@ -148,7 +147,12 @@ pub fn run(args: &EnumerateArgs) -> Result<()> {
     }
     match &args.output {
         Some(path) => {
-            let listed = write_atomically(path, |w| list(args, class, format, w))?;
+            let listed = carcase::io::write_atomically(
+                path,
+                |w| list(args, class, format, w),
+                anyhow::Error::from,
+            )
+            .with_context(|| format!("writing {}", path.display()))?;
             println!("wrote {} ({listed} members)", path.display());
         }
         None => {
@@ -241,37 +245,4 @@ fn write_polygon(w: &mut dyn Write, p: &Polygon) -> io::Result<()> {
         writeln!(w, "{a} {b} {c}")?;
     }
     writeln!(w)
-}
-
-/// Runs `write` against a temporary file beside `path`, then renames it over `path`; on
-/// error `path` is untouched.
-fn write_atomically<T>(
-    path: &Path,
-    write: impl FnOnce(&mut BufWriter<&File>) -> Result<T>,
-) -> Result<T> {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let mut builder = tempfile::Builder::new();
-    builder.prefix(".carcase-").suffix(".tmp");
-    #[cfg(unix)]
-    {
-        // An ordinary new file's permissions (umask applies), not tempfile's private 0600.
-        use std::os::unix::fs::PermissionsExt;
-        builder.permissions(std::fs::Permissions::from_mode(0o666));
-    }
-    let tmp = builder
-        .tempfile_in(dir)
-        .with_context(|| format!("creating a file in {}", dir.display()))?;
-    let value = {
-        let mut w: BufWriter<&File> = BufWriter::with_capacity(1 << 16, tmp.as_file());
-        let value = write(&mut w).with_context(|| format!("writing {}", path.display()))?;
-        w.flush()
-            .with_context(|| format!("writing {}", path.display()))?;
-        value
-    };
-    tmp.persist(path)
-        .with_context(|| format!("writing {}", path.display()))?;
-    Ok(value)
 }

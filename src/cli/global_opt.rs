@@ -1,7 +1,7 @@
 //! `carcase global-opt POINTS`: the true optimum of a criterion over every embedded
 //! triangulation of a small point set; `--experiment`: how often reconstruct finds it.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
 use carcase::geometry::criteria::Criterion;
@@ -197,26 +197,11 @@ fn experiment(args: &GlobalOptArgs) -> Result<()> {
     };
     match &args.output {
         Some(path) => {
-            write_text(path, &text)?;
+            carcase::io::write_bytes_atomically(path, text.as_bytes())
+                .with_context(|| format!("writing {}", path.display()))?;
             println!("wrote {}", path.display());
         }
         None => print!("{text}"),
     }
-    Ok(())
-}
-
-/// Writes `text` to `path` atomically.
-fn write_text(path: &Path, text: &str) -> Result<()> {
-    use std::io::Write;
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let mut tmp = tempfile::NamedTempFile::new_in(dir)
-        .with_context(|| format!("creating a file in {}", dir.display()))?;
-    tmp.write_all(text.as_bytes())
-        .with_context(|| format!("writing {}", path.display()))?;
-    tmp.persist(path)
-        .with_context(|| format!("writing {}", path.display()))?;
     Ok(())
 }

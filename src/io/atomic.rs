@@ -12,11 +12,13 @@ const BUFFER: usize = 1 << 20;
 
 /// Runs `write` against a buffered temporary file in the directory of `path`, then moves the
 /// result to `path`. On any error the destination is left as it was and the temporary file is
-/// removed.
-pub(crate) fn write_atomic<F>(path: &Path, write: F) -> Result<(), IoError>
-where
-    F: FnOnce(&mut BufWriter<&File>) -> Result<(), IoError>,
-{
+/// removed. The one way carcase replaces a file; `io_error` turns the OS errors into the
+/// caller's error type.
+pub fn write_atomically<T, E>(
+    path: &Path,
+    write: impl FnOnce(&mut BufWriter<&File>) -> Result<T, E>,
+    io_error: impl Fn(io::Error) -> E,
+) -> Result<T, E> {
     let dir = match path.parent() {
         Some(dir) if !dir.as_os_str().is_empty() => dir,
         _ => Path::new("."),
@@ -26,18 +28,30 @@ where
             io::ErrorKind::NotFound => format!("the directory {} does not exist", dir.display()),
             kind => format!("cannot create a file in {}: {kind}", dir.display()),
         };
-        IoError::io(path, io::Error::new(e.kind(), message))
+        io_error(io::Error::new(e.kind(), message))
     })?;
-    {
+    let value = {
         let mut out = BufWriter::with_capacity(BUFFER, temp.as_file());
-        write(&mut out)?;
-        out.flush().map_err(|e| IoError::io(path, e))?;
-    }
-    temp.as_file()
-        .sync_all()
-        .map_err(|e| IoError::io(path, e))?;
-    temp.persist(path).map_err(|e| IoError::io(path, e.error))?;
-    Ok(())
+        let value = write(&mut out)?;
+        out.flush().map_err(&io_error)?;
+        value
+    };
+    temp.as_file().sync_all().map_err(&io_error)?;
+    temp.persist(path).map_err(|e| io_error(e.error))?;
+    Ok(value)
+}
+
+/// Replaces `path` by `bytes`, atomically.
+pub fn write_bytes_atomically(path: &Path, bytes: &[u8]) -> io::Result<()> {
+    write_atomically(path, |out| out.write_all(bytes), |e| e)
+}
+
+/// [`write_atomically`] for the format writers, whose errors name the file.
+pub(crate) fn write_atomic<F>(path: &Path, write: F) -> Result<(), IoError>
+where
+    F: FnOnce(&mut BufWriter<&File>) -> Result<(), IoError>,
+{
+    write_atomically(path, write, |e| IoError::io(path, e))
 }
 
 /// Temporary files are hidden, recognisable, and created with the permissions an ordinary new

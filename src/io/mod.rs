@@ -23,6 +23,7 @@ mod text;
 mod validate;
 mod xyz;
 
+pub use atomic::{write_atomically, write_bytes_atomically};
 pub use error::{IoError, Location};
 pub use format::{Format, UnknownFormatName};
 pub use slices::{natural_cmp, read_slice_stack, slice_files, SliceInfo, SliceStack, SliceStats};
