@@ -81,6 +81,26 @@ pub(crate) fn count(path: &Path, line: usize, tok: &str, what: &str) -> Result<u
     })
 }
 
+/// The error for a line with `n` values when line `first` had `expected`: point files keep
+/// one column count throughout.
+pub(crate) fn column_mismatch(
+    path: &Path,
+    line: usize,
+    content: &str,
+    n: usize,
+    (expected, first): (usize, usize),
+) -> IoError {
+    IoError::parse(
+        path,
+        Location::Line(line),
+        format!(
+            "found {n} values but line {first} has {expected}; every line must have \
+             the same number of columns: {}",
+            preview(content)
+        ),
+    )
+}
+
 /// `line` shortened to a length that fits in an error message.
 pub(crate) fn preview(line: &str) -> String {
     const MAX: usize = 60;

@@ -54,16 +54,8 @@ pub(crate) fn read(path: &Path, data: &[u8]) -> Result<PointSet, IoError> {
                 }
                 columns = Some((n, line));
             }
-            Some((expected, first)) if expected != n => {
-                return Err(IoError::parse(
-                    path,
-                    Location::Line(line),
-                    format!(
-                        "found {n} values but line {first} has {expected}; every line must have \
-                         the same number of columns: {}",
-                        text::preview(content)
-                    ),
-                ));
+            Some(seen) if seen.0 != n => {
+                return Err(text::column_mismatch(path, line, content, n, seen));
             }
             Some(_) => {}
         }
