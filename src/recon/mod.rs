@@ -8,6 +8,7 @@ mod insert;
 pub mod merge;
 pub mod optimize;
 pub mod oracle;
+mod overlay;
 mod pipeline;
 pub mod progress;
 pub mod reorder;

@@ -6,14 +6,11 @@
 //! a changed id's snapshot entry is stale and skipped). Queries read both; edits only touch
 //! the overlay; `refresh` rebuilds the snapshot once per round, never per operation.
 
-use std::collections::HashMap;
-
 use crate::geometry::Point;
 use crate::kernel::{first_improper_contact, KernelError, MeshIndex, Triangle};
 use crate::mesh::{FaceId, Mesh};
 
-/// A face spanning more grid cells than this goes to the always-checked list.
-const MAX_CELLS_PER_FACE: i64 = 64;
+use super::overlay::Overlay;
 
 /// Exact "is this triangle free" queries against a mesh under edit.
 pub struct ContactOracle {
@@ -29,7 +26,7 @@ impl ContactOracle {
         Ok(ContactOracle {
             snapshot: MeshIndex::build(pos, &faces)?,
             changed: vec![false; faces.len()],
-            overlay: Overlay::new(cell_size(mesh, pos)),
+            overlay: Overlay::for_mesh(mesh, pos),
         })
     }
 
@@ -73,7 +70,7 @@ impl ContactOracle {
             }
         }
         out.truncate(keep);
-        out.extend(self.overlay.faces.keys());
+        out.extend(self.overlay.ids());
     }
 
     /// Whether triangle `tri` (vertex ids into `pos`) meets no face of the mesh except by
@@ -101,113 +98,6 @@ impl ContactOracle {
         let t = Triangle::from_ids(pos, tri);
         let others = self.overlay.candidates(&t, ignore);
         first_improper_contact(&t, &others).is_none()
-    }
-}
-
-/// Twice the mean edge length: cells a typical new triangle spans only a few of.
-fn cell_size(mesh: &Mesh, pos: &[Point]) -> f64 {
-    let (mut sum, mut n) = (0.0, 0usize);
-    for h in mesh.edges() {
-        sum += (pos[mesh.target(h) as usize] - pos[mesh.origin(h) as usize]).norm();
-        n += 1;
-    }
-    if n == 0 || sum <= 0.0 {
-        1.0
-    } else {
-        2.0 * sum / n as f64
-    }
-}
-
-/// A hash grid of the current versions of changed faces.
-struct Overlay {
-    cell: f64,
-    cells: HashMap<(i64, i64, i64), Vec<FaceId>>,
-    big: Vec<FaceId>,
-    faces: HashMap<FaceId, (Triangle, Option<[i64; 6]>)>,
-}
-
-impl Overlay {
-    fn new(cell: f64) -> Self {
-        Overlay {
-            cell,
-            cells: HashMap::new(),
-            big: Vec::new(),
-            faces: HashMap::new(),
-        }
-    }
-
-    fn len(&self) -> usize {
-        self.faces.len()
-    }
-
-    fn range(&self, t: &Triangle) -> [i64; 6] {
-        let (lo, hi) = t.bounding_box();
-        let c = |x: f64| (x / self.cell).floor() as i64;
-        [c(lo.x), c(lo.y), c(lo.z), c(hi.x), c(hi.y), c(hi.z)]
-    }
-
-    fn span(r: &[i64; 6]) -> i64 {
-        (r[3] - r[0] + 1) * (r[4] - r[1] + 1) * (r[5] - r[2] + 1)
-    }
-
-    fn for_cells(r: &[i64; 6], mut f: impl FnMut((i64, i64, i64))) {
-        for x in r[0]..=r[3] {
-            for y in r[1]..=r[4] {
-                for z in r[2]..=r[5] {
-                    f((x, y, z));
-                }
-            }
-        }
-    }
-
-    fn remove(&mut self, id: FaceId) {
-        if let Some((_, old)) = self.faces.remove(&id) {
-            match old {
-                Some(r) => Self::for_cells(&r, |k| {
-                    if let Some(v) = self.cells.get_mut(&k) {
-                        v.retain(|&f| f != id);
-                    }
-                }),
-                None => self.big.retain(|&f| f != id),
-            }
-        }
-    }
-
-    fn insert(&mut self, id: FaceId, t: Triangle) {
-        self.remove(id);
-        let r = self.range(&t);
-        if Self::span(&r) > MAX_CELLS_PER_FACE {
-            self.big.push(id);
-            self.faces.insert(id, (t, None));
-        } else {
-            Self::for_cells(&r, |k| self.cells.entry(k).or_default().push(id));
-            self.faces.insert(id, (t, Some(r)));
-        }
-    }
-
-    fn candidates(&self, t: &Triangle, ignore: &[FaceId]) -> Vec<Triangle> {
-        let mut ids: Vec<FaceId> = self.big.clone();
-        let r = self.range(t);
-        if Self::span(&r) > MAX_CELLS_PER_FACE {
-            ids.extend(self.faces.keys());
-        } else {
-            Self::for_cells(&r, |k| {
-                if let Some(v) = self.cells.get(&k) {
-                    ids.extend(v);
-                }
-            });
-        }
-        ids.sort_unstable();
-        ids.dedup();
-        let (lo, hi) = t.bounding_box();
-        ids.into_iter()
-            .filter(|f| !ignore.contains(f))
-            .map(|f| self.faces[&f].0)
-            .filter(|o| {
-                let (olo, ohi) = o.bounding_box();
-                (0..3).all(|k| olo[k] <= hi[k] && ohi[k] >= lo[k])
-            })
-            .collect()
     }
 }
 

@@ -1,0 +1,264 @@
+//! The contact oracle's overlay: the faces changed since the last snapshot, in a hash grid
+//! for small faces and queries and in one dense array of boxes for the rest.
+//!
+//! The carcase is full of needles (v*, a, p) from v* across the whole surface, whose boxes
+//! span thousands of cells: such a face is not gridded but checked by every query, and such
+//! a query checks every changed face (up to n/8 of them). That scan is a pass over packed
+//! boxes, with no sorting and no hashing, since a third of the carcase's queries make it.
+
+use std::collections::HashMap;
+
+use crate::geometry::Point;
+use crate::kernel::Triangle;
+use crate::mesh::{FaceId, Mesh};
+
+/// A face or query spanning more grid cells than this is not gridded.
+const MAX_CELLS: i64 = 64;
+
+type Cell = (i64, i64, i64);
+
+/// A changed face: its triangle, box, and grid cells (`None`: checked by every query).
+struct Entry {
+    id: FaceId,
+    tri: Triangle,
+    lo: Point,
+    hi: Point,
+    cells: Option<[i64; 6]>,
+}
+
+impl Entry {
+    fn overlaps(&self, lo: &Point, hi: &Point) -> bool {
+        (0..3).all(|k| self.lo[k] <= hi[k] && self.hi[k] >= lo[k])
+    }
+}
+
+/// The changed faces, gridded.
+pub(super) struct Overlay {
+    cell: f64,
+    cells: HashMap<Cell, Vec<FaceId>>,
+    entries: Vec<Entry>,
+    /// Index into `entries` by face id (`u32::MAX`: not changed).
+    slot: Vec<u32>,
+    /// Face ids of the entries without cells.
+    big: Vec<FaceId>,
+}
+
+impl Overlay {
+    /// An empty grid sized for the faces of `mesh`.
+    pub(super) fn for_mesh(mesh: &Mesh, pos: &[Point]) -> Self {
+        Self::with_cell(cell_size(mesh, pos))
+    }
+
+    fn with_cell(cell: f64) -> Self {
+        Overlay {
+            cell,
+            cells: HashMap::new(),
+            entries: Vec::new(),
+            slot: Vec::new(),
+            big: Vec::new(),
+        }
+    }
+
+    pub(super) fn len(&self) -> usize {
+        self.entries.len()
+    }
+
+    /// The ids of all faces in the overlay.
+    pub(super) fn ids(&self) -> impl Iterator<Item = FaceId> + '_ {
+        self.entries.iter().map(|e| e.id)
+    }
+
+    fn entry(&self, id: FaceId) -> Option<&Entry> {
+        let s = *self.slot.get(id as usize)?;
+        self.entries.get(s as usize)
+    }
+
+    /// The grid cells of box `lo..hi`, or `None` when it spans more than `MAX_CELLS`.
+    fn range(&self, lo: &Point, hi: &Point) -> Option<[i64; 6]> {
+        let c = |x: f64| (x / self.cell).floor() as i64;
+        let r = [c(lo.x), c(lo.y), c(lo.z), c(hi.x), c(hi.y), c(hi.z)];
+        let span = (r[3] - r[0] + 1) * (r[4] - r[1] + 1) * (r[5] - r[2] + 1);
+        (span <= MAX_CELLS).then_some(r)
+    }
+
+    fn for_cells(r: &[i64; 6], mut f: impl FnMut(Cell)) {
+        for x in r[0]..=r[3] {
+            for y in r[1]..=r[4] {
+                for z in r[2]..=r[5] {
+                    f((x, y, z));
+                }
+            }
+        }
+    }
+
+    pub(super) fn remove(&mut self, id: FaceId) {
+        let Some(&s) = self.slot.get(id as usize) else {
+            return;
+        };
+        if s == u32::MAX {
+            return;
+        }
+        self.slot[id as usize] = u32::MAX;
+        let old = self.entries.swap_remove(s as usize);
+        if let Some(moved) = self.entries.get(s as usize) {
+            self.slot[moved.id as usize] = s;
+        }
+        match old.cells {
+            Some(r) => Self::for_cells(&r, |k| {
+                if let Some(v) = self.cells.get_mut(&k) {
+                    v.retain(|&f| f != id);
+                }
+            }),
+            None => self.big.retain(|&f| f != id),
+        }
+    }
+
+    pub(super) fn insert(&mut self, id: FaceId, tri: Triangle) {
+        self.remove(id);
+        let (lo, hi) = tri.bounding_box();
+        let cells = self.range(&lo, &hi);
+        match &cells {
+            Some(r) => Self::for_cells(r, |k| self.cells.entry(k).or_default().push(id)),
+            None => self.big.push(id),
+        }
+        if self.slot.len() <= id as usize {
+            self.slot.resize(id as usize + 1, u32::MAX);
+        }
+        self.slot[id as usize] = self.entries.len() as u32;
+        self.entries.push(Entry {
+            id,
+            tri,
+            lo,
+            hi,
+            cells,
+        });
+    }
+
+    /// The changed faces whose boxes overlap that of `t`, except those in `ignore`.
+    pub(super) fn candidates(&self, t: &Triangle, ignore: &[FaceId]) -> Vec<Triangle> {
+        let (lo, hi) = t.bounding_box();
+        let keep = |e: &Entry| e.overlaps(&lo, &hi) && !ignore.contains(&e.id);
+        let Some(r) = self.range(&lo, &hi) else {
+            return self
+                .entries
+                .iter()
+                .filter(|e| keep(e))
+                .map(|e| e.tri)
+                .collect();
+        };
+        let mut ids: Vec<FaceId> = Vec::new();
+        Self::for_cells(&r, |k| {
+            if let Some(v) = self.cells.get(&k) {
+                ids.extend(v);
+            }
+        });
+        ids.sort_unstable();
+        ids.dedup();
+        ids.extend(&self.big);
+        ids.into_iter()
+            .filter_map(|f| self.entry(f))
+            .filter(|e| keep(e))
+            .map(|e| e.tri)
+            .collect()
+    }
+}
+
+/// Twice the median edge length: a typical new triangle is one piece of a few cells. The
+/// median, not the mean, since the carcase's long edges from v* would inflate the mean to
+/// the size of the whole object.
+fn cell_size(mesh: &Mesh, pos: &[Point]) -> f64 {
+    let mut lengths: Vec<f64> = mesh
+        .edges()
+        .map(|h| (pos[mesh.target(h) as usize] - pos[mesh.origin(h) as usize]).norm())
+        .collect();
+    if lengths.is_empty() {
+        return 1.0;
+    }
+    let mid = lengths.len() / 2;
+    let median = *lengths.select_nth_unstable_by(mid, f64::total_cmp).1;
+    if median > 0.0 && median.is_finite() {
+        2.0 * median
+    } else {
+        1.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::BTreeMap;
+
+    /// A deterministic stream of numbers in [0, 1).
+    struct Lcg(u64);
+
+    impl Lcg {
+        fn next(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+        fn point(&mut self, scale: f64) -> Point {
+            Point::new(self.next(), self.next(), self.next()) * scale
+        }
+        /// Small faces, needles across the box, and faces as big as the box.
+        fn triangle(&mut self, id: u32) -> Triangle {
+            let a = self.point(1.0);
+            let (b, c) = match id % 3 {
+                0 => (a + self.point(0.02).coords, a + self.point(0.02).coords),
+                1 => {
+                    let far = self.point(1.0);
+                    (far, far + self.point(0.01).coords)
+                }
+                _ => (self.point(1.0), self.point(1.0)),
+            };
+            Triangle {
+                corners: [a, b, c],
+                ids: [id; 3],
+            }
+        }
+    }
+
+    #[test]
+    fn candidates_are_exactly_the_live_faces_whose_boxes_overlap() {
+        let mut rng = Lcg(7);
+        let mut grid = Overlay::with_cell(0.02);
+        let mut live: BTreeMap<u32, Triangle> = BTreeMap::new();
+        for step in 0..3000u32 {
+            let id = (rng.next() * 400.0) as u32;
+            if step % 5 == 4 {
+                grid.remove(id);
+                live.remove(&id);
+            } else {
+                let t = rng.triangle(step);
+                grid.insert(id, t);
+                live.insert(id, t);
+            }
+            assert_eq!(grid.len(), live.len());
+            let q = rng.triangle(step + 1);
+            let ignore = [id, id + 1];
+            let mut got: Vec<u32> = grid
+                .candidates(&q, &ignore)
+                .iter()
+                .map(|t| t.ids[0])
+                .collect();
+            got.sort_unstable();
+            let (lo, hi) = q.bounding_box();
+            let mut want: Vec<u32> = live
+                .iter()
+                .filter(|(f, _)| !ignore.contains(f))
+                .filter(|(_, t)| {
+                    let (a, b) = t.bounding_box();
+                    (0..3).all(|k| a[k] <= hi[k] && b[k] >= lo[k])
+                })
+                .map(|(_, t)| t.ids[0])
+                .collect();
+            want.sort_unstable();
+            assert_eq!(got, want, "step {step}");
+        }
+        let mut ids: Vec<u32> = grid.ids().collect();
+        ids.sort_unstable();
+        assert_eq!(ids, live.keys().copied().collect::<Vec<_>>());
+    }
+}
