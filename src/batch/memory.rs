@@ -9,8 +9,8 @@
 //!   memory limit of this process (v2 `memory.max` or v1 `memory.limit_in_bytes`), so a
 //!   Slurm job or container limit is respected; the default budget is 60% of it;
 //! - an input's estimate is [`BASE_BYTES`] + [`BYTES_PER_POINT`] × its estimated point count
-//!   (measured: reconstruction peaks at about 1.3–1.7 KiB per point over a ~15 MiB process
-//!   on 5k–20k point scans); the point count comes from the header where the format has one
+//!   (measured with the default two concurrent starts: reconstruction peaks at about
+//!   1.8–2.7 KiB per point over a ~15 MiB process on 2k–100k point scans); the point count comes from the header where the format has one
 //!   (PLY `element vertex`, OFF counts, binary STL triangle count), otherwise from the file
 //!   size and the share of point lines in its first 64 KiB, summed over a stack's slices.
 //!   Estimates never fail: an unreadable input (which will fail anyway) costs `BASE_BYTES`;
@@ -26,7 +26,7 @@ use crate::io::Format;
 /// Fixed memory reserved for any input (bytes).
 pub const BASE_BYTES: u64 = 32 << 20;
 /// Memory reserved per estimated input point (bytes).
-pub const BYTES_PER_POINT: u64 = 2048;
+pub const BYTES_PER_POINT: u64 = 3072;
 /// Share of the system memory used when no budget is given.
 pub const DEFAULT_SHARE: f64 = 0.6;
 /// Bytes sampled from a text file to estimate its point count.

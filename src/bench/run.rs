@@ -195,6 +195,7 @@ pub fn job_args(method: &MethodSpec, input: &Path, output: &Path, report: &Path)
             if !o.repair {
                 a.push("--no-repair".into());
             }
+            a.extend(["--starts".into(), o.starts.to_string()]);
             a
         }
         _ => vec![

@@ -193,6 +193,9 @@ impl MethodKind {
                 if !o.repair {
                     s.push_str("/no-repair");
                 }
+                if o.starts == 1 {
+                    s.push_str("/single");
+                }
                 s
             }
             _ => String::new(),
@@ -670,6 +673,16 @@ fn parse_recon(keys: &mut Keys) -> Result<ReconOptions, SpecError> {
     if let Some(r) = keys.boolean("repair")? {
         o.repair = r;
     }
+    match keys.uint("starts")? {
+        None => {}
+        Some(n @ 1..=2) => o.starts = n as usize,
+        Some(n) => {
+            return err(
+                &keys.key("starts"),
+                format!("starts must be 1 or 2, found {n}"),
+            )
+        }
+    }
     Ok(o)
 }
 
@@ -723,6 +736,7 @@ mod tests {
         batch = 16
         ranking = "distance"
         repair = false
+        starts = 1
         [[method]]
         kind = "hull"
     "#;
@@ -773,7 +787,7 @@ mod tests {
         assert_eq!(s.methods[1].name, "carcase-d2");
         assert_eq!(
             s.methods[1].kind.options(),
-            "mean/mefa2/b16/thesis/distance/no-repair"
+            "mean/mefa2/b16/thesis/distance/no-repair/single"
         );
         assert!(matches!(s.methods[2].kind, MethodKind::Hull));
     }
@@ -824,6 +838,10 @@ mod tests {
             (
                 format!("{D}[[method]]\nkind = \"carcase\"\nbatch = 0\n"),
                 "method[0].batch: expected a positive integer",
+            ),
+            (
+                format!("{D}[[method]]\nkind = \"carcase\"\nstarts = 3\n"),
+                "method[0].starts: starts must be 1 or 2",
             ),
             (
                 format!("{D}[[method]]\nkind = \"hull\"\ncriterion = \"mean\"\n"),

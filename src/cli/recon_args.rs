@@ -38,6 +38,11 @@ pub struct ReconOptArgs {
     /// than the local spacing): the thesis' plain method.
     #[arg(long)]
     pub no_repair: bool,
+    /// Independent reconstructions, run concurrently, the one of lowest energy kept: 1 is
+    /// the thesis' single run; 2 adds one whose carcase batches are optimised at most 2
+    /// flips deep (a different path, often a much better result; about 1.6× the CPU time).
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(1..=2))]
+    pub starts: u8,
 }
 
 /// Site rankings on the command line.
@@ -83,6 +88,7 @@ impl ReconOptArgs {
                 RankingArg::Distance => Ranking::Distance,
             },
             repair: !self.no_repair,
+            starts: self.starts.into(),
         })
     }
 }

@@ -134,6 +134,7 @@ pub fn run(args: &ReconstructArgs) -> Result<()> {
         "criterion": opts.criterion,
         "energy_before": r.energy_before, "energy_after": r.energy_after,
         "flips": r.flips, "repair": r.repair, "stages": r.stages,
+        "starts": r.starts, "kept_start": r.kept_start,
         "seconds": seconds, "peak_memory_bytes": super::peak_memory(),
     });
     if let Some(path) = &args.report {
@@ -174,6 +175,19 @@ pub fn run(args: &ReconstructArgs) -> Result<()> {
                 r.repair.long_edges_after,
                 r.repair.reinserted,
                 r.repair.passes
+            );
+        }
+        if r.starts.len() > 1 {
+            let all: Vec<String> = r
+                .starts
+                .iter()
+                .map(|s| format!("{:.6} (carcase depth {})", s.energy, s.carcase_depth))
+                .collect();
+            println!(
+                "starts              kept {} of {}: energies {}",
+                r.kept_start + 1,
+                r.starts.len(),
+                all.join(", ")
             );
         }
         let stages: Vec<String> = r

@@ -14,7 +14,7 @@ use super::completion::complete;
 use super::merge::merge_points;
 use super::optimize::{optimize, FlipStats, OptimizeSettings, Optimizer};
 use super::oracle::ContactOracle;
-use super::progress::Progress;
+use super::progress::{Progress, Silent};
 use super::reorder::{coarse_levels, insertion_order, Order};
 use super::repair::{repair, RepairStats};
 use super::tetrahedron::initial_tetrahedron;
@@ -52,7 +52,14 @@ pub struct ReconOptions {
     /// Take out and re-insert the points around edges far longer than the local spacing
     /// (not in the thesis; `false` is its plain variant).
     pub repair: bool,
+    /// Independent reconstructions, the one of lowest energy kept: 1 is the thesis' single
+    /// run; 2 adds one whose carcase batches are optimised at most `SECOND_START_DEPTH`
+    /// flips deep (see `reconstruct`).
+    pub starts: usize,
 }
+
+/// The MEFA depth after each carcase batch in the second start.
+pub const SECOND_START_DEPTH: usize = 2;
 
 impl Default for ReconOptions {
     fn default() -> Self {
@@ -66,6 +73,7 @@ impl Default for ReconOptions {
             merge_tol: 1e-9,
             ranking: Ranking::Spread,
             repair: true,
+            starts: 2,
         }
     }
 }
@@ -112,6 +120,21 @@ pub struct ReconReport {
     pub genus0_closed_manifold: bool,
     /// Self-intersecting face pairs in the final exact check (always 0 when returned).
     pub self_intersections: usize,
+    /// Every start, in order; `stages`, `flips` and `repair` are those of the one kept.
+    pub starts: Vec<StartReport>,
+    /// Index into `starts` of the start kept.
+    pub kept_start: usize,
+}
+
+/// One independent reconstruction of a multi-start run.
+#[derive(Clone, Debug, Default, serde::Serialize)]
+pub struct StartReport {
+    /// MEFA depth of the optimisation after each carcase batch.
+    pub carcase_depth: usize,
+    /// Its final energy.
+    pub energy: f64,
+    /// Its wall time in seconds (starts run concurrently).
+    pub seconds: f64,
 }
 
 /// A reconstructed mesh over the distinct input points, and its report.
@@ -170,6 +193,81 @@ pub fn reconstruct(
             total: points.len(),
         });
     }
+    let depths: Vec<usize> = [opts.mefa_depth, opts.mefa_depth.min(SECOND_START_DEPTH)]
+        [..opts.starts.clamp(1, 2)]
+        .to_vec();
+    let run = |i: usize, progress: &dyn Progress| {
+        let t = Instant::now();
+        let r = build(&pos, opts, depths[i], progress);
+        (r, t.elapsed().as_secs_f64())
+    };
+    let results = if depths.len() == 1 {
+        vec![run(0, progress)]
+    } else {
+        // Concurrently: much of one start is sequential, and the second shows no progress.
+        let (a, b) = rayon::join(|| run(0, progress), || run(1, &Silent));
+        vec![a, b]
+    };
+    let mut best: Option<(usize, Mesh, ReconReport)> = None;
+    let mut first_error = None;
+    for (i, (result, seconds)) in results.into_iter().enumerate() {
+        match result {
+            Ok((mesh, r)) => {
+                let index = report.starts.len();
+                report.starts.push(StartReport {
+                    carcase_depth: depths[i],
+                    energy: r.energy_after,
+                    seconds,
+                });
+                if best
+                    .as_ref()
+                    .is_none_or(|b| r.energy_after < b.2.energy_after)
+                {
+                    best = Some((index, mesh, r));
+                }
+            }
+            Err(e) => {
+                first_error.get_or_insert(e);
+            }
+        }
+    }
+    let Some((kept, mesh, kept_report)) = best else {
+        return Err(match first_error.expect("at least one start ran") {
+            ReconError::Unplaced { points } => ReconError::Unplaced {
+                points: points.iter().map(|&p| merged.first_input[p]).collect(),
+            },
+            other => other,
+        });
+    };
+    report.kept_start = kept;
+    report.carcase_points = kept_report.carcase_points;
+    report.completion_points = kept_report.completion_points;
+    report.energy_before = kept_report.energy_before;
+    report.energy_after = kept_report.energy_after;
+    report.flips = kept_report.flips;
+    report.repair = kept_report.repair;
+    report.stages.extend(kept_report.stages);
+
+    let out = stage(&mut report, "check", || {
+        let out = final_check(&mesh, pos)?;
+        Ok((out, 0, 0))
+    })?;
+    report.vertices = out.vertices.len();
+    report.faces = out.faces.len();
+    report.genus0_closed_manifold = true;
+    report.self_intersections = 0;
+    Ok(Reconstruction { mesh: out, report })
+}
+
+/// One start: tetrahedron → carcase (optimised `carcase_depth` deep) → completion → final
+/// optimisation → repair, on the merged points `pos`.
+fn build(
+    pos: &[Point],
+    opts: &ReconOptions,
+    carcase_depth: usize,
+    progress: &dyn Progress,
+) -> Result<(Mesh, ReconReport), ReconError> {
+    let mut report = ReconReport::default();
     let settings = OptimizeSettings {
         criterion: opts.criterion.get(),
         optimizer: opts.optimizer,
@@ -177,11 +275,11 @@ pub fn reconstruct(
     };
     let ranking = opts.ranking;
     let order = stage(&mut report, "reorder", || {
-        Ok((insertion_order(&pos, opts.order, opts.seed), 0, 0))
+        Ok((insertion_order(pos, opts.order, opts.seed), 0, 0))
     })?;
-    let (tet, faces) = initial_tetrahedron(&pos, &order).ok_or(ReconError::Coplanar(pos.len()))?;
+    let (tet, faces) = initial_tetrahedron(pos, &order).ok_or(ReconError::Coplanar(pos.len()))?;
     let mut mesh = Mesh::from_faces(pos.len(), &faces).expect("a tetrahedron is a valid mesh");
-    let mut oracle = ContactOracle::new(&mesh, &pos)?;
+    let mut oracle = ContactOracle::new(&mesh, pos)?;
     let rest: Vec<u32> = order.iter().copied().filter(|v| !tet.contains(v)).collect();
     let mut flips = FlipStats::default();
 
@@ -198,12 +296,15 @@ pub fn reconstruct(
         }
         let (w, rounds) = build_carcase(
             &mut mesh,
-            &pos,
+            pos,
             &mut oracle,
             tet[0],
             &rest,
             batch,
-            settings,
+            OptimizeSettings {
+                depth: carcase_depth,
+                ..settings
+            },
             ranking,
             &mut flips,
             progress,
@@ -217,7 +318,7 @@ pub fn reconstruct(
     progress.stage("completion", waiting.len() as u64);
     let n_wait = waiting.len() as u64;
     let groups = if coarse {
-        coarse_levels(&pos, opts.seed)
+        coarse_levels(pos, opts.seed)
             .into_iter()
             .map(|l| l.into_iter().filter(|v| !tet.contains(v)).collect())
             .collect()
@@ -227,49 +328,35 @@ pub fn reconstruct(
     stage(&mut report, "completion", || {
         let rounds = complete(
             &mut mesh,
-            &pos,
+            pos,
             &mut oracle,
             groups,
             settings,
             ranking,
             &mut flips,
             progress,
-        )
-        .map_err(|e| match e {
-            ReconError::Unplaced { points } => ReconError::Unplaced {
-                points: points.iter().map(|&p| merged.first_input[p]).collect(),
-            },
-            other => other,
-        })?;
+        )?;
         Ok(((), rounds, n_wait))
     })?;
 
-    report.energy_before = settings.criterion.energy(&mesh, &pos);
+    report.energy_before = settings.criterion.energy(&mesh, pos);
     progress.stage("optimize", mesh.n_edges() as u64);
     stage(&mut report, "optimize", || {
-        oracle.refresh(&mesh, &pos)?;
+        oracle.refresh(&mesh, pos)?;
         let before = flips.rounds;
-        optimize(&mut mesh, &pos, &mut oracle, settings, None, &mut flips)?;
+        optimize(&mut mesh, pos, &mut oracle, settings, None, &mut flips)?;
         Ok(((), flips.rounds - before, 0))
     })?;
     if opts.repair {
         report.repair = stage(&mut report, "repair", || {
-            let r = repair(&mut mesh, &pos, &mut oracle, settings, &mut flips)?;
+            let r = repair(&mut mesh, pos, &mut oracle, settings, &mut flips)?;
             Ok((r, r.passes, r.reinserted))
         })?;
     }
-    report.energy_after = settings.criterion.energy(&mesh, &pos);
+    report.energy_after = settings.criterion.energy(&mesh, pos);
     report.flips = flips;
 
-    let out = stage(&mut report, "check", || {
-        let out = final_check(&mesh, pos)?;
-        Ok((out, 0, 0))
-    })?;
-    report.vertices = out.vertices.len();
-    report.faces = out.faces.len();
-    report.genus0_closed_manifold = true;
-    report.self_intersections = 0;
-    Ok(Reconstruction { mesh: out, report })
+    Ok((mesh, report))
 }
 
 /// What optimising an existing mesh did.
@@ -398,6 +485,37 @@ mod tests {
         let (before, after) = (r.report.energy_before, r.report.energy_after);
         // Equal up to the rounding of summing the same terms in another order.
         assert!(after <= before * (1.0 + 1e-12), "{before} -> {after}");
+    }
+
+    #[test]
+    fn the_start_of_lowest_energy_is_kept_and_the_first_is_the_single_run() {
+        let truth = crate::data::blob(3);
+        let pts = crate::data::random_on_surface(&truth, 600, 3);
+        let two = reconstruct(&pts, &ReconOptions::default(), &Silent).unwrap();
+        let single = ReconOptions {
+            starts: 1,
+            ..ReconOptions::default()
+        };
+        let one = reconstruct(&pts, &single, &Silent).unwrap();
+        let r = &two.report;
+        assert_eq!(r.starts.len(), 2);
+        assert_eq!(
+            r.starts.iter().map(|s| s.carcase_depth).collect::<Vec<_>>(),
+            [4, SECOND_START_DEPTH]
+        );
+        let lowest = r
+            .starts
+            .iter()
+            .map(|s| s.energy)
+            .fold(f64::INFINITY, f64::min);
+        assert_eq!(r.energy_after, lowest);
+        assert_eq!(r.starts[r.kept_start].energy, lowest);
+        // The first start is exactly the single run.
+        assert_eq!(one.report.starts.len(), 1);
+        assert_eq!(one.report.energy_after, r.starts[0].energy);
+        if r.kept_start == 0 {
+            assert_eq!(one.mesh.faces, two.mesh.faces);
+        }
     }
 
     #[test]

@@ -348,12 +348,17 @@ mod tests {
     fn repair_shortens_long_edges_and_brings_the_mesh_closer() {
         let truth = blob(5);
         let pts = random_on_surface(&truth, 1500, 5);
-        let plain = ReconOptions {
-            repair: false,
+        // One start each, so the repair is all that differs.
+        let single = ReconOptions {
+            starts: 1,
             ..ReconOptions::default()
         };
+        let plain = ReconOptions {
+            repair: false,
+            ..single
+        };
         let without = reconstruct(&pts, &plain, &Silent).unwrap();
-        let with = reconstruct(&pts, &ReconOptions::default(), &Silent).unwrap();
+        let with = reconstruct(&pts, &single, &Silent).unwrap();
         let r = with.report.repair;
         assert!(r.passes > 0 && r.reinserted > 0, "{r:?}");
         assert!(r.long_edges_after < r.long_edges_before, "{r:?}");
