@@ -75,7 +75,18 @@ fn assert_reconstructs(input: &Path, distinct: usize, extra: &[&str]) -> serde_j
 #[test]
 fn reconstructs_the_shipped_dumbbell_slices() {
     let input = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/dumbbell-slices.xyz");
-    assert_reconstructs(&input, 2172, &[]);
+    let r = assert_reconstructs(&input, 2172, &[]);
+    // Two starts by default; the kept one has the lower energy and is the one reported.
+    let starts = r["starts"].as_array().unwrap();
+    assert_eq!(starts.len(), 2, "{r}");
+    let kept = &starts[r["kept_start"].as_u64().unwrap() as usize];
+    assert_eq!(kept["energy"], r["energy_after"]);
+    for s in starts {
+        assert!(s["energy"].as_f64().unwrap() >= r["energy_after"].as_f64().unwrap());
+    }
+    let single = assert_reconstructs(&input, 2172, &["--starts", "1", "--no-repair"]);
+    assert_eq!(single["starts"].as_array().unwrap().len(), 1);
+    assert_eq!(single["starts"][0]["carcase_depth"], 4);
 }
 
 #[test]
@@ -157,6 +168,16 @@ fn bad_input_is_a_clear_error_and_writes_nothing() {
     ]);
     assert!(err.contains("missing.xyz"), "{err}");
     assert_eq!(err.matches("No such file").count(), 1, "said once: {err}");
+    let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/dumbbell-slices.xyz");
+    let err = run_err(&[
+        "reconstruct",
+        shipped.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--starts",
+        "3",
+    ]);
+    assert!(err.contains("--starts"), "{err}");
     assert_eq!(
         std::fs::read_dir(dir.path())
             .unwrap()

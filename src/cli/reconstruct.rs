@@ -181,7 +181,10 @@ pub fn run(args: &ReconstructArgs) -> Result<()> {
             let all: Vec<String> = r
                 .starts
                 .iter()
-                .map(|s| format!("{:.6} (carcase depth {})", s.energy, s.carcase_depth))
+                .map(|s| match &s.error {
+                    None => format!("{:.6} (carcase depth {})", s.energy, s.carcase_depth),
+                    Some(e) => format!("failed (carcase depth {}): {e}", s.carcase_depth),
+                })
                 .collect();
             println!(
                 "starts              kept {} of {}: energies {}",

@@ -54,7 +54,7 @@ pub struct ReconOptions {
     pub repair: bool,
     /// Independent reconstructions, the one of lowest energy kept: 1 is the thesis' single
     /// run; 2 adds one whose carcase batches are optimised at most `SECOND_START_DEPTH`
-    /// flips deep (see `reconstruct`).
+    /// flips deep (only with MEFA deeper than that, else it would repeat the first).
     pub starts: usize,
 }
 
@@ -131,10 +131,12 @@ pub struct ReconReport {
 pub struct StartReport {
     /// MEFA depth of the optimisation after each carcase batch.
     pub carcase_depth: usize,
-    /// Its final energy.
+    /// Its final energy (NaN when it failed).
     pub energy: f64,
     /// Its wall time in seconds (starts run concurrently).
     pub seconds: f64,
+    /// Why it failed, when it did and another start succeeded.
+    pub error: Option<String>,
 }
 
 /// A reconstructed mesh over the distinct input points, and its report.
@@ -162,6 +164,11 @@ fn stage<T>(
 }
 
 /// Reconstructs a closed genus-0 embedded mesh through all distinct `points`.
+///
+/// With `opts.starts == 2` it builds twice, concurrently, and keeps the lower energy: where a
+/// membrane forms depends on the insertion path, and on every input measured the path of
+/// lower energy was also the one closer to the true surface (README, "Two starts"). A start
+/// that fails while the other succeeds is reported, not fatal.
 pub fn reconstruct(
     points: &[Point],
     opts: &ReconOptions,
@@ -193,9 +200,12 @@ pub fn reconstruct(
             total: points.len(),
         });
     }
-    let depths: Vec<usize> = [opts.mefa_depth, opts.mefa_depth.min(SECOND_START_DEPTH)]
-        [..opts.starts.clamp(1, 2)]
-        .to_vec();
+    // The second start differs only where MEFA searches deeper than it does.
+    let differs = opts.optimizer == Optimizer::Mefa && opts.mefa_depth > SECOND_START_DEPTH;
+    let mut depths = vec![opts.mefa_depth];
+    if opts.starts >= 2 && differs {
+        depths.push(SECOND_START_DEPTH);
+    }
     let run = |i: usize, progress: &dyn Progress| {
         let t = Instant::now();
         let r = build(&pos, opts, depths[i], progress);
@@ -211,25 +221,28 @@ pub fn reconstruct(
     let mut best: Option<(usize, Mesh, ReconReport)> = None;
     let mut first_error = None;
     for (i, (result, seconds)) in results.into_iter().enumerate() {
+        let mut start = StartReport {
+            carcase_depth: depths[i],
+            energy: f64::NAN,
+            seconds,
+            error: None,
+        };
         match result {
             Ok((mesh, r)) => {
-                let index = report.starts.len();
-                report.starts.push(StartReport {
-                    carcase_depth: depths[i],
-                    energy: r.energy_after,
-                    seconds,
-                });
+                start.energy = r.energy_after;
                 if best
                     .as_ref()
                     .is_none_or(|b| r.energy_after < b.2.energy_after)
                 {
-                    best = Some((index, mesh, r));
+                    best = Some((i, mesh, r));
                 }
             }
             Err(e) => {
+                start.error = Some(e.to_string());
                 first_error.get_or_insert(e);
             }
         }
+        report.starts.push(start);
     }
     let Some((kept, mesh, kept_report)) = best else {
         return Err(match first_error.expect("at least one start ran") {
