@@ -77,7 +77,8 @@ impl Overlay {
     fn range(&self, lo: &Point, hi: &Point) -> Option<[i64; 6]> {
         let c = |x: f64| (x / self.cell).floor() as i64;
         let r = [c(lo.x), c(lo.y), c(lo.z), c(hi.x), c(hi.y), c(hi.z)];
-        let span = (r[3] - r[0] + 1) * (r[4] - r[1] + 1) * (r[5] - r[2] + 1);
+        let side = |k: usize| r[k + 3].saturating_sub(r[k]).saturating_add(1);
+        let span = side(0).saturating_mul(side(1)).saturating_mul(side(2));
         (span <= MAX_CELLS).then_some(r)
     }
 
