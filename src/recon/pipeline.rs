@@ -252,14 +252,13 @@ pub fn reconstruct(
             other => other,
         });
     };
-    report.kept_start = kept;
-    report.carcase_points = kept_report.carcase_points;
-    report.completion_points = kept_report.completion_points;
-    report.energy_before = kept_report.energy_before;
-    report.energy_after = kept_report.energy_after;
-    report.flips = kept_report.flips;
-    report.repair = kept_report.repair;
-    report.stages.extend(kept_report.stages);
+    let mut report = ReconReport {
+        points_in: report.points_in,
+        points_merged: report.points_merged,
+        starts: report.starts,
+        kept_start: kept,
+        ..kept_report
+    };
 
     let out = stage(&mut report, "check", || {
         let out = final_check(&mesh, pos)?;
