@@ -238,6 +238,13 @@ pub fn reconstruct(
                 }
             }
             Err(e) => {
+                // Point ids in errors are the input's, not the merged points'.
+                let e = match e {
+                    ReconError::Unplaced { points } => ReconError::Unplaced {
+                        points: points.iter().map(|&p| merged.first_input[p]).collect(),
+                    },
+                    other => other,
+                };
                 start.error = Some(e.to_string());
                 first_error.get_or_insert(e);
             }
@@ -245,12 +252,7 @@ pub fn reconstruct(
         report.starts.push(start);
     }
     let Some((kept, mesh, kept_report)) = best else {
-        return Err(match first_error.expect("at least one start ran") {
-            ReconError::Unplaced { points } => ReconError::Unplaced {
-                points: points.iter().map(|&p| merged.first_input[p]).collect(),
-            },
-            other => other,
-        });
+        return Err(first_error.expect("at least one start ran"));
     };
     let mut report = ReconReport {
         points_in: report.points_in,
