@@ -164,7 +164,7 @@ impl Overlay {
     }
 }
 
-/// Twice the median edge length: a typical new triangle is one piece of a few cells. The
+/// Twice the median edge length: a typical new triangle spans only a few cells. The
 /// median, not the mean, since the carcase's long edges from v* would inflate the mean to
 /// the size of the whole object.
 fn cell_size(mesh: &Mesh, pos: &[Point]) -> f64 {
