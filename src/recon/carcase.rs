@@ -70,9 +70,7 @@ pub fn build_carcase(
         let result = apply_round(mesh, pos, oracle, &found);
         waiting.extend(result.deferred);
         optimize(mesh, pos, oracle, settings, Some(result.dirty_edges), stats)?;
-        if oracle.pending() > 4096.max(mesh.n_faces() / 8) {
-            oracle.refresh(mesh, pos)?;
-        }
+        oracle.refresh_if_stale(mesh, pos)?;
         progress.advance(((i + 1) * batch).min(points.len()) as u64);
     }
     Ok((waiting, rounds))

@@ -210,9 +210,7 @@ fn efa(
             neighbourhood(mesh, h, &mut next);
         }
         super::oracle::paranoid_check(mesh, pos, "efa round");
-        if oracle.pending() > 4096.max(mesh.n_faces() / 8) {
-            oracle.refresh(mesh, pos)?;
-        }
+        oracle.refresh_if_stale(mesh, pos)?;
         todo = next;
     }
     Ok(())

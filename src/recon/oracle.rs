@@ -36,9 +36,14 @@ impl ContactOracle {
         Ok(())
     }
 
-    /// How many faces changed since the last refresh.
-    pub fn pending(&self) -> usize {
-        self.overlay.len()
+    /// Refreshes once the overlay holds more than an eighth of the faces (at least 4,096):
+    /// rebuilding costs O(n log n), a query pays for every changed face near it, so this
+    /// keeps both to a constant factor per face changed.
+    pub fn refresh_if_stale(&mut self, mesh: &Mesh, pos: &[Point]) -> Result<(), KernelError> {
+        if self.overlay.len() > 4096.max(mesh.n_faces() / 8) {
+            self.refresh(mesh, pos)?;
+        }
+        Ok(())
     }
 
     /// Records that face `f` of `mesh` was created or rewritten.

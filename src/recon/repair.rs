@@ -283,8 +283,9 @@ pub fn repair(
             for v in targets {
                 blocked[v as usize] = true;
             }
+            // The oracle saw the refused pass's edits, not the restored mesh.
+            oracle.refresh(mesh, pos)?;
         }
-        oracle.refresh(mesh, pos)?;
     }
     out.long_edges_after = long.len() as u64;
     Ok(out)
