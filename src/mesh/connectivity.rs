@@ -140,24 +140,24 @@ impl Mesh {
         (h != NONE).then_some(h)
     }
 
-    /// Half-edge `a -> b`, found in `O(degree(a))` by walking `a`'s star.
+    /// Half-edge `a -> b`, found by walking both stars in step, so the cost is twice the
+    /// smaller degree: the carcase's v* has thousands of neighbours, and every flip near it
+    /// asks.
     pub fn halfedge(&self, a: VertexId, b: VertexId) -> Option<HalfEdgeId> {
-        self.outgoing(a).find(|&h| self.target(h) == b)
-    }
-
-    /// Whether `a-b` is an edge, walking both stars in step so the cost is twice the smaller
-    /// degree: the carcase's v* has thousands of neighbours, and every flip near it asks.
-    pub fn has_edge(&self, a: VertexId, b: VertexId) -> bool {
         let (mut sa, mut sb) = (self.outgoing(a), self.outgoing(b));
         loop {
             match (sa.next(), sb.next()) {
-                (Some(h), _) if self.target(h) == b => return true,
-                (_, Some(h)) if self.target(h) == a => return true,
+                (Some(h), _) if self.target(h) == b => return Some(h),
+                (_, Some(h)) if self.target(h) == a => return Some(self.twin(h)),
                 (Some(_), Some(_)) => {}
-                // One star is exhausted without meeting the other vertex.
-                _ => return false,
+                _ => return None,
             }
         }
+    }
+
+    /// Whether `a-b` is an edge.
+    pub fn has_edge(&self, a: VertexId, b: VertexId) -> bool {
+        self.halfedge(a, b).is_some()
     }
 
     /// Number of edges (equivalently faces) around `v`; 0 when isolated.

@@ -7,10 +7,10 @@
 use rayon::prelude::*;
 
 use crate::geometry::Point;
-use crate::mesh::Mesh;
+use crate::mesh::{HalfEdgeId, Mesh};
 
 use super::insert::apply_round;
-use super::optimize::{optimize, FlipStats, OptimizeSettings};
+use super::optimize::{optimize, FlipSession, OptimizeSettings};
 use super::oracle::ContactOracle;
 use super::progress::Progress;
 use super::visibility::{best_among, Placement, Ranking};
@@ -27,30 +27,26 @@ pub fn build_carcase(
     batch: usize,
     settings: OptimizeSettings,
     ranking: Ranking,
-    stats: &mut FlipStats,
+    flips: &mut FlipSession,
     progress: &dyn Progress,
 ) -> Result<(Vec<u32>, u64), KernelError> {
     let mut waiting = Vec::new();
     let mut rounds = 0;
     for (i, chunk) in points.chunks(batch.max(1)).enumerate() {
         rounds += 1;
-        let link: Vec<u32> = mesh.link(star).collect();
+        // The spokes of v*, found once per batch: v*'s degree grows with the carcase.
+        let spokes: Vec<HalfEdgeId> = mesh.outgoing(star).collect();
         let frozen: &Mesh = mesh;
         let frozen_oracle: &ContactOracle = oracle;
         let proposals: Vec<(u32, Option<Placement>)> = chunk
             .par_iter()
             .map(|&p| {
                 let pp = &pos[p as usize];
-                let nearest = link
+                let nearest = spokes
                     .iter()
-                    .min_by(|&&a, &&b| {
-                        (pos[a as usize] - pp)
-                            .norm_squared()
-                            .total_cmp(&(pos[b as usize] - pp).norm_squared())
-                    })
-                    .copied();
-                let placement = nearest.and_then(|v| {
-                    let h = frozen.halfedge(star, v)?;
+                    .map(|&h| ((pos[frozen.target(h) as usize] - pp).norm_squared(), h))
+                    .min_by(|a, b| a.0.total_cmp(&b.0));
+                let placement = nearest.and_then(|(_, h)| {
                     let faces = [frozen.face_of(h), frozen.face_of(frozen.twin(h))];
                     best_among(frozen, pos, frozen_oracle, faces, p, 1, ranking)
                 });
@@ -69,7 +65,7 @@ pub fn build_carcase(
         );
         let result = apply_round(mesh, pos, oracle, &found);
         waiting.extend(result.deferred);
-        optimize(mesh, pos, oracle, settings, Some(result.dirty_edges), stats)?;
+        optimize(mesh, pos, oracle, settings, Some(result.dirty_edges), flips)?;
         oracle.refresh_if_stale(mesh, pos)?;
         progress.advance(((i + 1) * batch).min(points.len()) as u64);
     }

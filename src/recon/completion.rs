@@ -13,7 +13,7 @@ use crate::geometry::Point;
 use crate::mesh::Mesh;
 
 use super::insert::apply_round;
-use super::optimize::{optimize, FlipStats, OptimizeSettings};
+use super::optimize::{optimize, FlipSession, OptimizeSettings};
 use super::oracle::ContactOracle;
 use super::progress::Progress;
 use super::visibility::{best_among, Placement, Ranking};
@@ -79,7 +79,7 @@ pub fn complete(
     groups: Vec<Vec<u32>>,
     settings: OptimizeSettings,
     ranking: Ranking,
-    stats: &mut FlipStats,
+    flips: &mut FlipSession,
     progress: &dyn Progress,
 ) -> Result<u64, ReconError> {
     let n_groups = groups.len();
@@ -117,7 +117,7 @@ pub fn complete(
                 break; // the next, finer group may open the way
             }
             placed_total += result.placed.len() as u64;
-            optimize(mesh, pos, oracle, settings, Some(result.dirty_edges), stats)
+            optimize(mesh, pos, oracle, settings, Some(result.dirty_edges), flips)
                 .map_err(ReconError::from)?;
             // Points that found nothing may see a face once their neighbours are in.
             waiting = result.deferred;

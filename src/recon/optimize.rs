@@ -14,7 +14,7 @@
 
 use rayon::prelude::*;
 
-use crate::geometry::criteria::FlipCriterion;
+use crate::geometry::criteria::{DeltaMemo, FlipCriterion};
 use crate::geometry::Point;
 use crate::mesh::{HalfEdgeId, Mesh};
 
@@ -44,6 +44,16 @@ pub struct FlipStats {
     pub applied: u64,
     /// Candidates refused because a new triangle would meet the mesh.
     pub illegal: u64,
+}
+
+/// What the optimisation runs of one start carry from one to the next: the counters, and the
+/// memo of the criterion's local terms the sequential flip search reuses (valid for one `pos`:
+/// a session never outlives its point set).
+#[derive(Default)]
+pub struct FlipSession {
+    /// Counters so far.
+    pub stats: FlipStats,
+    memo: DeltaMemo,
 }
 
 /// The settings of an optimisation.
@@ -116,8 +126,9 @@ pub fn optimize(
     oracle: &mut ContactOracle,
     settings: OptimizeSettings,
     seeds: Option<Vec<(u32, u32)>>,
-    stats: &mut FlipStats,
+    flips: &mut FlipSession,
 ) -> Result<(), KernelError> {
+    let FlipSession { stats, memo } = flips;
     if settings.optimizer == Optimizer::None {
         return Ok(());
     }
@@ -143,6 +154,7 @@ pub fn optimize(
             settings,
             std::mem::take(&mut touched),
             stats,
+            memo,
         );
         if todo.is_empty() {
             return Ok(());
@@ -231,26 +243,33 @@ fn mefa_pass(
     settings: OptimizeSettings,
     mut edges: Vec<(u32, u32)>,
     stats: &mut FlipStats,
+    memo: &mut DeltaMemo,
 ) -> Vec<(u32, u32)> {
     edges.sort_unstable();
     edges.dedup();
     stats.tried += edges.len() as u64;
-    let best_from = |m: &mut Mesh, (a, b): (u32, u32)| {
+    let best_from = |m: &mut Mesh, memo: &mut DeltaMemo, (a, b): (u32, u32)| {
         let h = m.halfedge(a, b)?;
-        let mut best = (gain_threshold(m, pos, h), Vec::new());
-        search(m, pos, settings, h, 0.0, &mut Vec::new(), &mut best);
+        let bar = gain_threshold(m, pos, h);
+        let best = best_sequence(m, pos, settings, memo, h, bar);
         (!best.1.is_empty()).then_some(best)
     };
     // A copy costs O(n); the small passes after each insertion batch search in place (the
     // search restores the mesh exactly), so a pass never costs more than its own edges.
     let mut found: Vec<(f64, Vec<(u32, u32)>)> = if edges.len() < PARALLEL_MEFA {
-        edges.iter().filter_map(|&e| best_from(mesh, e)).collect()
+        edges
+            .iter()
+            .filter_map(|&e| best_from(mesh, memo, e))
+            .collect()
     } else {
         let frozen: &Mesh = mesh;
         edges
             .par_iter()
             .with_min_len(PARALLEL_MEFA / 4)
-            .map_init(|| frozen.clone(), |copy, &e| best_from(copy, e))
+            .map_init(
+                || (frozen.clone(), DeltaMemo::new()),
+                |(copy, memo), &e| best_from(copy, memo, e),
+            )
             .flatten()
             .collect()
     };
@@ -341,44 +360,157 @@ fn sequence_is_legal(mesh: &Mesh, pos: &[Point], oracle: &ContactOracle, faces: 
     true
 }
 
-/// Depth-first search over flip sequences starting with the edge of `h`; records in `best`
-/// the sequence (as edge endpoints, in order) with the lowest total delta. Leaves the mesh
-/// exactly as it found it (ids included, so the half-edges of the quadrilateral stay valid
-/// across the recursion).
-fn search(
+/// The flip sequence (as edge endpoints, in order) starting with the edge of `h` whose total
+/// delta is lowest and below `bar`; an empty sequence when none is. Leaves the mesh exactly
+/// as it found it.
+fn best_sequence(
     mesh: &mut Mesh,
     pos: &[Point],
     settings: OptimizeSettings,
+    memo: &mut DeltaMemo,
     h: HalfEdgeId,
-    total: f64,
-    path: &mut Vec<(u32, u32)>,
-    best: &mut (f64, Vec<(u32, u32)>),
-) {
-    let key = (mesh.origin(h), mesh.target(h));
-    let Ok(undo) = mesh.flip_undoable(h) else {
-        return;
+    bar: f64,
+) -> (f64, Vec<(u32, u32)>) {
+    let mut search = Search {
+        pos,
+        settings,
+        memo,
+        path: Vec::new(),
+        best: (bar, Vec::new()),
     };
-    // The flip's delta is minus that of flipping straight back, which is computed on the
-    // flipped mesh, so no second edge-existence walk is needed.
-    let total = total - settings.criterion.flip_delta(mesh, pos, h);
-    path.push(key);
-    if total < best.0 {
-        *best = (total, path.clone());
-    }
-    if path.len() < settings.depth {
-        // The quadrilateral around the edge just made (for depth 2 these are the thesis'
-        // e_i adjacent to e'; deeper sequences continue from the latest edge).
-        let t = mesh.twin(h);
-        for e in [mesh.next(h), mesh.prev(h), mesh.next(t), mesh.prev(t)] {
-            let (x, y) = (mesh.origin(e), mesh.target(e));
-            if !path
-                .iter()
-                .any(|&(p, q)| (p, q) == (x, y) || (p, q) == (y, x))
-            {
-                search(mesh, pos, settings, e, total, path, best);
+    search.visit(mesh, h, 0.0);
+    search.best
+}
+
+/// A depth-first search over flip sequences: its inputs, the sequence so far, the best yet.
+struct Search<'a> {
+    pos: &'a [Point],
+    settings: OptimizeSettings<'a>,
+    memo: &'a mut DeltaMemo,
+    path: Vec<(u32, u32)>,
+    best: (f64, Vec<(u32, u32)>),
+}
+
+impl Search<'_> {
+    /// Extends the sequence by the edge of `h`, `total` being the delta so far. Restores
+    /// the mesh, ids included, so the half-edges of the quadrilateral stay valid across the
+    /// recursion.
+    fn visit(&mut self, mesh: &mut Mesh, h: HalfEdgeId, total: f64) {
+        let (pos, criterion) = (self.pos, self.settings.criterion);
+        let last = self.path.len() + 1 >= self.settings.depth;
+        if last {
+            if let Some(gain) = criterion.flip_gain_bound(mesh, pos, h, self.memo) {
+                // With a margin, so rounding in the delta's own sum cannot make a cut flip win.
+                if total - gain > self.best.0 + 1e-12 * (total.abs() + gain) {
+                    return;
+                }
             }
         }
+        if !mesh.can_flip(h) {
+            return;
+        }
+        let key = (mesh.origin(h), mesh.target(h));
+        let total = total + criterion.flip_delta_memo(mesh, pos, h, self.memo);
+        self.path.push(key);
+        if total < self.best.0 {
+            self.best = (total, self.path.clone());
+        }
+        // A last flip is judged without making it.
+        if !last {
+            let undo = mesh.flip_undoable(h).expect("can_flip was checked");
+            // The quadrilateral around the edge just made (for depth 2 these are the thesis'
+            // e_i adjacent to e'; deeper sequences continue from the latest edge).
+            let t = mesh.twin(h);
+            for e in [mesh.next(h), mesh.prev(h), mesh.next(t), mesh.prev(t)] {
+                let (x, y) = (mesh.origin(e), mesh.target(e));
+                if !self
+                    .path
+                    .iter()
+                    .any(|&(p, q)| (p, q) == (x, y) || (p, q) == (y, x))
+                {
+                    self.visit(mesh, e, total);
+                }
+            }
+            mesh.unflip(&undo);
+        }
+        self.path.pop();
     }
-    path.pop();
-    mesh.unflip(&undo);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::criteria::test_support::bumpy_mesh;
+    use crate::geometry::criteria::{AngleBetweenNormals, MeanCurvature, TightCurvature};
+
+    /// The plain search: every sequence, fresh deltas, no memo, no bound.
+    fn reference(
+        mesh: &mut Mesh,
+        pos: &[Point],
+        (c, depth): (&dyn FlipCriterion, usize),
+        h: HalfEdgeId,
+        total: f64,
+        path: &mut Vec<(u32, u32)>,
+        best: &mut (f64, Vec<(u32, u32)>),
+    ) {
+        if !mesh.can_flip(h) {
+            return;
+        }
+        let total = total + c.flip_delta(mesh, pos, h);
+        path.push((mesh.origin(h), mesh.target(h)));
+        if total < best.0 {
+            *best = (total, path.clone());
+        }
+        if path.len() < depth {
+            let undo = mesh.flip_undoable(h).unwrap();
+            let t = mesh.twin(h);
+            for e in [mesh.next(h), mesh.prev(h), mesh.next(t), mesh.prev(t)] {
+                let (x, y) = (mesh.origin(e), mesh.target(e));
+                if !path
+                    .iter()
+                    .any(|&(p, q)| (p, q) == (x, y) || (p, q) == (y, x))
+                {
+                    reference(mesh, pos, (c, depth), e, total, path, best);
+                }
+            }
+            mesh.unflip(&undo);
+        }
+        path.pop();
+    }
+
+    #[test]
+    fn search_finds_what_trying_every_sequence_finds() {
+        let (mut mesh, pos) = bumpy_mesh();
+        let criteria: [&dyn FlipCriterion; 3] =
+            [&MeanCurvature, &AngleBetweenNormals, &TightCurvature];
+        let mut found = 0;
+        for criterion in criteria {
+            let mut memo = DeltaMemo::new();
+            for depth in 1..=4 {
+                let settings = OptimizeSettings {
+                    criterion,
+                    optimizer: Optimizer::Mefa,
+                    depth,
+                };
+                // Bars above zero too, so that many sequences are found and compared, and
+                // the bound has something to cut.
+                for bar in [0.0, 0.1, 0.3, 1.0] {
+                    for h in 0..mesh.n_halfedges() as u32 {
+                        let mut want = (bar, Vec::new());
+                        let c = (criterion, depth);
+                        reference(&mut mesh, &pos, c, h, 0.0, &mut vec![], &mut want);
+                        let got = best_sequence(&mut mesh, &pos, settings, &mut memo, h, bar);
+                        assert_eq!(want.0.to_bits(), got.0.to_bits(), "depth {depth} edge {h}");
+                        assert_eq!(want.1, got.1);
+                        found += usize::from(!got.1.is_empty());
+                    }
+                }
+                // Another triangulation of the same points for the next depth.
+                for h in (0..mesh.n_halfedges() as u32).step_by(7) {
+                    let _ = mesh.flip(h);
+                }
+            }
+        }
+        assert!(found > 500, "{found}");
+    }
 }

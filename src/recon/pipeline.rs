@@ -12,7 +12,7 @@ use crate::mesh::Mesh;
 use super::carcase::build_carcase;
 use super::completion::complete;
 use super::merge::merge_points;
-use super::optimize::{optimize, FlipStats, OptimizeSettings, Optimizer};
+use super::optimize::{optimize, FlipSession, FlipStats, OptimizeSettings, Optimizer};
 use super::oracle::ContactOracle;
 use super::progress::{Progress, Silent};
 use super::reorder::{coarse_levels, insertion_order, Order};
@@ -295,7 +295,7 @@ fn build(
     let mut mesh = Mesh::from_faces(pos.len(), &faces).expect("a tetrahedron is a valid mesh");
     let mut oracle = ContactOracle::new(&mesh, pos)?;
     let rest: Vec<u32> = order.iter().copied().filter(|v| !tet.contains(v)).collect();
-    let mut flips = FlipStats::default();
+    let mut flips = FlipSession::default();
 
     progress.stage("carcase", rest.len() as u64);
     let batch = match opts.batch {
@@ -357,9 +357,9 @@ fn build(
     progress.stage("optimize", mesh.n_edges() as u64);
     stage(&mut report, "optimize", || {
         oracle.refresh(&mesh, pos)?;
-        let before = flips.rounds;
+        let before = flips.stats.rounds;
         optimize(&mut mesh, pos, &mut oracle, settings, None, &mut flips)?;
-        Ok(((), flips.rounds - before, 0))
+        Ok(((), flips.stats.rounds - before, 0))
     })?;
     if opts.repair {
         report.repair = stage(&mut report, "repair", || {
@@ -368,7 +368,7 @@ fn build(
         })?;
     }
     report.energy_after = settings.criterion.energy(&mesh, pos);
-    report.flips = flips;
+    report.flips = flips.stats;
 
     Ok((mesh, report))
 }
@@ -418,14 +418,9 @@ pub fn optimize_mesh(
         energy_before: settings.criterion.energy(&mesh, pos),
         ..Default::default()
     };
-    optimize(
-        &mut mesh,
-        pos,
-        &mut oracle,
-        settings,
-        None,
-        &mut report.flips,
-    )?;
+    let mut flips = FlipSession::default();
+    optimize(&mut mesh, pos, &mut oracle, settings, None, &mut flips)?;
+    report.flips = flips.stats;
     report.energy_after = settings.criterion.energy(&mesh, pos);
     report.seconds = t.elapsed().as_secs_f64();
     Ok((

@@ -22,7 +22,7 @@ use crate::kernel::collinear;
 use crate::mesh::{HalfEdgeId, Mesh, VertexId};
 
 use super::completion::complete;
-use super::optimize::{flip_is_legal, FlipStats, OptimizeSettings};
+use super::optimize::{flip_is_legal, FlipSession, OptimizeSettings};
 use super::oracle::ContactOracle;
 use super::reorder::coarse_levels;
 use super::visibility::Ranking;
@@ -187,7 +187,7 @@ fn pass(
     oracle: &mut ContactOracle,
     targets: &[VertexId],
     settings: OptimizeSettings,
-    stats: &mut FlipStats,
+    flips: &mut FlipSession,
 ) -> Result<Option<u64>, ReconError> {
     let mut removed = Vec::new();
     // Blocked vertices may come free once their neighbours are out.
@@ -221,7 +221,7 @@ fn pass(
         groups,
         settings,
         Ranking::Distance,
-        stats,
+        flips,
         &Silent,
     )?;
     Ok(Some(removed.len() as u64))
@@ -234,7 +234,7 @@ pub fn repair(
     pos: &[Point],
     oracle: &mut ContactOracle,
     settings: OptimizeSettings,
-    stats: &mut FlipStats,
+    flips: &mut FlipSession,
 ) -> Result<RepairStats, ReconError> {
     let tree = KdTree::new(
         pos.iter()
@@ -260,8 +260,8 @@ pub fn repair(
             break;
         }
         work += targets.len();
-        let (saved_mesh, saved_stats) = (mesh.clone(), *stats);
-        let kept = match pass(mesh, pos, oracle, &targets, settings, stats) {
+        let (saved_mesh, saved_stats) = (mesh.clone(), flips.stats);
+        let kept = match pass(mesh, pos, oracle, &targets, settings, flips) {
             Ok(Some(n)) => {
                 let now = long_edges(mesh, pos, &tree, &spacing);
                 let e = settings.criterion.energy(mesh, pos);
@@ -279,7 +279,7 @@ pub fn repair(
         if !kept {
             refused += 1;
             *mesh = saved_mesh;
-            *stats = saved_stats;
+            flips.stats = saved_stats;
             for v in targets {
                 blocked[v as usize] = true;
             }

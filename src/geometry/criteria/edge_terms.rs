@@ -1,7 +1,7 @@
 //! Shared bookkeeping for criteria that sum a term over edges, the term depending on the
 //! edge and the normals of its two faces (mean curvature, angle between normals).
 
-use super::{normal, FlipCriterion};
+use super::{normal, DeltaMemo, FlipCriterion};
 use crate::geometry::Point;
 use crate::mesh::{HalfEdgeId, Mesh};
 use nalgebra::Vector3;
@@ -26,36 +26,80 @@ pub fn edge_energy(mesh: &Mesh, pos: &[Point], term: EdgeTerm) -> f64 {
         .sum()
 }
 
+/// Where a flip delta takes the normals and terms of the mesh as it is: computed afresh or
+/// remembered. Both give the same bits, so the choice changes no decision.
+trait Current {
+    fn normal(&mut self, mesh: &Mesh, pos: &[Point], f: u32) -> Vector3<f64>;
+    fn term(&mut self, mesh: &Mesh, pos: &[Point], h: HalfEdgeId, term: EdgeTerm) -> f64;
+}
+
+struct Fresh;
+
+impl Current for Fresh {
+    fn normal(&mut self, mesh: &Mesh, pos: &[Point], f: u32) -> Vector3<f64> {
+        face_normal(mesh, pos, f)
+    }
+    fn term(&mut self, mesh: &Mesh, pos: &[Point], h: HalfEdgeId, term: EdgeTerm) -> f64 {
+        let (a, b) = (mesh.origin(h), mesh.target(h));
+        let n1 = face_normal(mesh, pos, mesh.face_of(h));
+        let n2 = face_normal(mesh, pos, mesh.face_of(mesh.twin(h)));
+        term(&pos[a as usize], &pos[b as usize], &n1, &n2)
+    }
+}
+
+impl Current for DeltaMemo {
+    fn normal(&mut self, mesh: &Mesh, pos: &[Point], f: u32) -> Vector3<f64> {
+        DeltaMemo::normal(self, mesh, pos, f)
+    }
+    fn term(&mut self, mesh: &Mesh, pos: &[Point], h: HalfEdgeId, term: EdgeTerm) -> f64 {
+        DeltaMemo::term(self, mesh, pos, h, term)
+    }
+}
+
+/// The normal face `face_of(h)` will have once `h` is flipped, its corners in the order the
+/// mesh will store them, so the value is the one `energy` will compute.
+fn normal_after_flip(mesh: &Mesh, pos: &[Point], h: HalfEdgeId, corners: [u32; 3]) -> Vector3<f64> {
+    let mut stored = [0; 3];
+    for (slot, v) in [h, mesh.next(h), mesh.prev(h)].into_iter().zip(corners) {
+        stored[slot as usize % 3] = v;
+    }
+    let [a, b, c] = stored.map(|v| pos[v as usize]);
+    normal(&a, &b, &c)
+}
+
 /// The change of Σ `term` when the edge of `h` is flipped: the edge itself and the four edges
 /// of its quadrilateral change, nothing else.
-pub fn edge_flip_delta(mesh: &Mesh, pos: &[Point], h: HalfEdgeId, term: EdgeTerm) -> f64 {
+fn flip_delta_from(
+    mesh: &Mesh,
+    pos: &[Point],
+    h: HalfEdgeId,
+    term: EdgeTerm,
+    now: &mut impl Current,
+) -> f64 {
     let t = mesh.twin(h);
-    let (a, b, c, d) = (
-        mesh.origin(h),
-        mesh.target(h),
-        mesh.opposite(h),
-        mesh.opposite(t),
-    );
+    let ([c, d, b], [_, _, a]) = mesh.flip_result(h);
     let p = |v: u32| pos[v as usize];
-    let n_abc = normal(&p(a), &p(b), &p(c));
-    let n_bad = normal(&p(b), &p(a), &p(d));
-    let n_cdb = normal(&p(c), &p(d), &p(b));
-    let n_dca = normal(&p(d), &p(c), &p(a));
-    let across = |e: HalfEdgeId| face_normal(mesh, pos, mesh.face_of(mesh.twin(e)));
-    // Quad edges with (old face normal, new face normal, normal across).
+    let n_cdb = normal_after_flip(mesh, pos, h, [c, d, b]);
+    let n_dca = normal_after_flip(mesh, pos, t, [d, c, a]);
+    // Quad edges with the normal of the new face each will be in.
     let quad = [
-        (mesh.next(h), n_abc, n_cdb),
-        (mesh.prev(h), n_abc, n_dca),
-        (mesh.next(t), n_bad, n_dca),
-        (mesh.prev(t), n_bad, n_cdb),
+        (mesh.next(h), n_cdb),
+        (mesh.prev(h), n_dca),
+        (mesh.next(t), n_dca),
+        (mesh.prev(t), n_cdb),
     ];
-    let mut delta = term(&p(c), &p(d), &n_cdb, &n_dca) - term(&p(a), &p(b), &n_abc, &n_bad);
-    for (e, old, new) in quad {
+    let mut delta = term(&p(c), &p(d), &n_cdb, &n_dca) - now.term(mesh, pos, h, term);
+    for (e, new) in quad {
         let (u, v) = (p(mesh.origin(e)), p(mesh.target(e)));
-        let other = across(e);
-        delta += term(&u, &v, &new, &other) - term(&u, &v, &old, &other);
+        let other = now.normal(mesh, pos, mesh.face_of(mesh.twin(e)));
+        delta += term(&u, &v, &new, &other) - now.term(mesh, pos, e, term);
     }
     delta
+}
+
+/// The change of Σ `term` when the edge of `h` is flipped.
+pub fn edge_flip_delta(mesh: &Mesh, pos: &[Point], h: HalfEdgeId, term: EdgeTerm) -> f64 {
+    flip_delta_from(mesh, pos, h, term, &mut Fresh)
 }
 
 /// A criterion that is a sum of one term over edges; it gets `FlipCriterion` for free, so such
@@ -63,7 +107,7 @@ pub fn edge_flip_delta(mesh: &Mesh, pos: &[Point], h: HalfEdgeId, term: EdgeTerm
 pub trait EdgeSum: Sync + Send {
     /// The name used on the command line and in reports.
     const NAME: &'static str;
-    /// The energy of one edge `a b` with the normals of its two faces.
+    /// The energy of one edge `a b` with the normals of its two faces; never negative.
     fn term(a: &Point, b: &Point, n1: &Vector3<f64>, n2: &Vector3<f64>) -> f64;
 }
 
@@ -76,5 +120,27 @@ impl<T: EdgeSum> FlipCriterion for T {
     }
     fn flip_delta(&self, mesh: &Mesh, pos: &[Point], h: HalfEdgeId) -> f64 {
         edge_flip_delta(mesh, pos, h, T::term)
+    }
+    fn flip_delta_memo(
+        &self,
+        mesh: &Mesh,
+        pos: &[Point],
+        h: HalfEdgeId,
+        memo: &mut DeltaMemo,
+    ) -> f64 {
+        flip_delta_from(mesh, pos, h, T::term, memo)
+    }
+    /// A flip only changes the terms of its five edges, and no term is negative, so it
+    /// cannot lower the energy by more than their sum.
+    fn flip_gain_bound(
+        &self,
+        mesh: &Mesh,
+        pos: &[Point],
+        h: HalfEdgeId,
+        memo: &mut DeltaMemo,
+    ) -> Option<f64> {
+        let t = mesh.twin(h);
+        let quad = [h, mesh.next(h), mesh.prev(h), mesh.next(t), mesh.prev(t)];
+        Some(quad.iter().map(|&e| memo.term(mesh, pos, e, T::term)).sum())
     }
 }

@@ -7,11 +7,13 @@ mod abn;
 mod area;
 mod edge_terms;
 mod mean;
+pub mod memo;
 mod tight;
 
 pub use abn::AngleBetweenNormals;
 pub use area::Area;
 pub use mean::MeanCurvature;
+pub use memo::DeltaMemo;
 pub use tight::{cone_curvature, TightCurvature};
 
 use crate::geometry::Point;
@@ -26,6 +28,31 @@ pub trait FlipCriterion: Sync + Send {
     /// Energy after flipping the edge of `h` minus energy before, from the faces around it.
     /// Only meaningful when `mesh.can_flip(h)`.
     fn flip_delta(&self, mesh: &Mesh, pos: &[Point], h: HalfEdgeId) -> f64;
+    /// The same value, taking what it can of the mesh as it is from `memo`: the flip search
+    /// evaluates many overlapping flips. Criteria without such terms ignore the memo.
+    fn flip_delta_memo(
+        &self,
+        mesh: &Mesh,
+        pos: &[Point],
+        h: HalfEdgeId,
+        memo: &mut DeltaMemo,
+    ) -> f64 {
+        let _ = memo;
+        self.flip_delta(mesh, pos, h)
+    }
+    /// An upper bound on how much flipping the edge of `h` can lower the energy, where the
+    /// criterion has a cheap one: the flip search then skips last flips that cannot gain
+    /// enough, without evaluating them.
+    fn flip_gain_bound(
+        &self,
+        mesh: &Mesh,
+        pos: &[Point],
+        h: HalfEdgeId,
+        memo: &mut DeltaMemo,
+    ) -> Option<f64> {
+        let _ = (mesh, pos, h, memo);
+        None
+    }
 }
 
 /// The criterion choices a user has.
