@@ -418,6 +418,7 @@ impl Search<'_> {
         // A last flip is judged without making it.
         if !last {
             let undo = mesh.flip_undoable(h).expect("can_flip was checked");
+            self.memo.flipped(mesh, h);
             // The quadrilateral around the edge just made (for depth 2 these are the thesis'
             // e_i adjacent to e'; deeper sequences continue from the latest edge).
             let t = mesh.twin(h);

@@ -31,6 +31,8 @@ pub fn edge_energy(mesh: &Mesh, pos: &[Point], term: EdgeTerm) -> f64 {
 trait Current {
     fn normal(&mut self, mesh: &Mesh, pos: &[Point], f: u32) -> Vector3<f64>;
     fn term(&mut self, mesh: &Mesh, pos: &[Point], h: HalfEdgeId, term: EdgeTerm) -> f64;
+    /// What flipping `h` would make: the new faces' normals and the new terms.
+    fn would_make(&mut self, _: &Mesh, _: HalfEdgeId, _: [Vector3<f64>; 2], _: [f64; 5]) {}
 }
 
 struct Fresh;
@@ -54,17 +56,26 @@ impl Current for DeltaMemo {
     fn term(&mut self, mesh: &Mesh, pos: &[Point], h: HalfEdgeId, term: EdgeTerm) -> f64 {
         DeltaMemo::term(self, mesh, pos, h, term)
     }
+    fn would_make(&mut self, mesh: &Mesh, h: HalfEdgeId, n: [Vector3<f64>; 2], t: [f64; 5]) {
+        DeltaMemo::would_make(self, mesh, h, n, t)
+    }
 }
 
 /// The normal face `face_of(h)` will have once `h` is flipped, its corners in the order the
 /// mesh will store them, so the value is the one `energy` will compute.
 fn normal_after_flip(mesh: &Mesh, pos: &[Point], h: HalfEdgeId, corners: [u32; 3]) -> Vector3<f64> {
+    let [a, b, c] = stored_after_flip(mesh, h, corners).map(|v| pos[v as usize]);
+    normal(&a, &b, &c)
+}
+
+/// The corners `face_of(h)` will be stored with once `h` is flipped, given them from `h`'s
+/// slot on (half-edge `3f + i` leaves corner `i`).
+pub(super) fn stored_after_flip(mesh: &Mesh, h: HalfEdgeId, corners: [u32; 3]) -> [u32; 3] {
     let mut stored = [0; 3];
     for (slot, v) in [h, mesh.next(h), mesh.prev(h)].into_iter().zip(corners) {
         stored[slot as usize % 3] = v;
     }
-    let [a, b, c] = stored.map(|v| pos[v as usize]);
-    normal(&a, &b, &c)
+    stored
 }
 
 /// The change of Σ `term` when the edge of `h` is flipped: the edge itself and the four edges
@@ -88,12 +99,15 @@ fn flip_delta_from(
         (mesh.next(t), n_dca),
         (mesh.prev(t), n_cdb),
     ];
-    let mut delta = term(&p(c), &p(d), &n_cdb, &n_dca) - now.term(mesh, pos, h, term);
-    for (e, new) in quad {
+    let mut made = [term(&p(c), &p(d), &n_cdb, &n_dca), 0.0, 0.0, 0.0, 0.0];
+    let mut delta = made[0] - now.term(mesh, pos, h, term);
+    for (i, (e, new)) in quad.into_iter().enumerate() {
         let (u, v) = (p(mesh.origin(e)), p(mesh.target(e)));
         let other = now.normal(mesh, pos, mesh.face_of(mesh.twin(e)));
-        delta += term(&u, &v, &new, &other) - now.term(mesh, pos, e, term);
+        made[i + 1] = term(&u, &v, &new, &other);
+        delta += made[i + 1] - now.term(mesh, pos, e, term);
     }
+    now.would_make(mesh, h, [n_cdb, n_dca], made);
     delta
 }
 

@@ -15,7 +15,7 @@ use crate::geometry::Point;
 use crate::mesh::{HalfEdgeId, Mesh};
 use nalgebra::Vector3;
 
-use super::edge_terms::EdgeTerm;
+use super::edge_terms::{stored_after_flip, EdgeTerm};
 
 /// No face or edge has a repeated vertex, so an all-zero key is never current.
 const EMPTY_FACE: [u32; 3] = [0; 3];
@@ -46,11 +46,32 @@ fn remember<K: Copy, V: Copy>(ways: &mut Ways<K, V>, key: K, value: V) -> V {
     value
 }
 
+/// What an edge term depends on: the edge's ends and the third corners of its two faces.
+fn key_of(mesh: &Mesh, h: HalfEdgeId) -> [u32; 4] {
+    let t = mesh.twin(h);
+    [
+        mesh.origin(h),
+        mesh.target(h),
+        mesh.opposite(h),
+        mesh.opposite(t),
+    ]
+}
+
 /// Face normals by face id and edge terms by half-edge id, each with its key.
 #[derive(Clone, Default)]
 pub struct DeltaMemo {
     normals: Vec<Ways<[u32; 3], Vector3<f64>>>,
     terms: Vec<Ways<[u32; 4], f64>>,
+    /// What the last flip evaluated would make, with the keys it would have.
+    made: Option<Made>,
+}
+
+/// The values a flip's delta computed for the mesh after it, keyed as they will be.
+#[derive(Clone)]
+struct Made {
+    h: HalfEdgeId,
+    normals: [([u32; 3], Vector3<f64>); 2],
+    terms: [([u32; 4], f64); 5],
 }
 
 impl DeltaMemo {
@@ -74,15 +95,80 @@ impl DeltaMemo {
         remember(ways, key, normal(&a, &b, &c))
     }
 
-    /// `term` of the edge of `h` with the normals of its two faces, as the edge is now.
-    pub fn term(&mut self, mesh: &Mesh, pos: &[Point], h: HalfEdgeId, term: EdgeTerm) -> f64 {
+    /// Notes what flipping `h` would make (`normals`: of `face_of(h)` and `face_of(twin(h))`;
+    /// `terms`: of the new edge, then of the quadrilateral's edges from `next(h)` on), for
+    /// [`flipped`](Self::flipped) to remember should the flip be made.
+    pub(super) fn would_make(
+        &mut self,
+        mesh: &Mesh,
+        h: HalfEdgeId,
+        normals: [Vector3<f64>; 2],
+        terms: [f64; 5],
+    ) {
         let t = mesh.twin(h);
-        let key = [
+        let (a, b, c, d) = (
             mesh.origin(h),
             mesh.target(h),
             mesh.opposite(h),
             mesh.opposite(t),
-        ];
+        );
+        let across = |e: HalfEdgeId| mesh.opposite(mesh.twin(e));
+        let after = |f: HalfEdgeId, corners: [u32; 3]| stored_after_flip(mesh, f, corners);
+        self.made = Some(Made {
+            h,
+            normals: [
+                (after(h, [c, d, b]), normals[0]),
+                (after(t, [d, c, a]), normals[1]),
+            ],
+            terms: [
+                ([c, d, b, a], terms[0]),
+                ([b, c, d, across(mesh.next(h))], terms[1]),
+                ([c, a, d, across(mesh.prev(h))], terms[2]),
+                ([a, d, c, across(mesh.next(t))], terms[3]),
+                ([d, b, c, across(mesh.prev(t))], terms[4]),
+            ],
+        });
+    }
+
+    /// Remembers what the flip of `h`, just made, made, if its delta was the last one
+    /// evaluated; every value goes in only under the key the mesh now has for its slot.
+    pub fn flipped(&mut self, mesh: &Mesh, h: HalfEdgeId) {
+        let Some(made) = self.made.take().filter(|m| m.h == h) else {
+            return;
+        };
+        let t = mesh.twin(h);
+        for (f, (key, n)) in [mesh.face_of(h), mesh.face_of(t)]
+            .into_iter()
+            .zip(made.normals)
+        {
+            if let Some(ways) = self.normals.get_mut(f as usize) {
+                if mesh.face(f) == key && find(ways, &key).is_none() {
+                    remember(ways, key, n);
+                }
+            }
+        }
+        // The new edge from both sides (a term is symmetric), then the quadrilateral's edges
+        // in their new slots.
+        let slots = [h, mesh.prev(h), mesh.next(t), mesh.prev(t), mesh.next(h)];
+        let (new_edge, _) = made.terms[0];
+        let twin_key = [new_edge[1], new_edge[0], new_edge[3], new_edge[2]];
+        let entries = slots
+            .into_iter()
+            .zip(made.terms)
+            .chain([(t, (twin_key, made.terms[0].1))]);
+        for (e, (key, value)) in entries {
+            if let Some(ways) = self.terms.get_mut(e as usize) {
+                if key_of(mesh, e) == key && find(ways, &key).is_none() {
+                    remember(ways, key, value);
+                }
+            }
+        }
+    }
+
+    /// `term` of the edge of `h` with the normals of its two faces, as the edge is now.
+    pub fn term(&mut self, mesh: &Mesh, pos: &[Point], h: HalfEdgeId, term: EdgeTerm) -> f64 {
+        let t = mesh.twin(h);
+        let key = key_of(mesh, h);
         if self.terms.len() <= h as usize {
             let n = mesh.n_halfedges().max(h as usize + 1);
             self.terms.resize(n, [(EMPTY_EDGE, 0.0); 2]);
@@ -131,8 +217,13 @@ mod tests {
                 let h = (state >> 33) as u32 % mesh.n_halfedges() as u32;
                 if step % 3 == 2 && !undos.is_empty() {
                     mesh.unflip(&undos.pop().unwrap());
-                } else if let Ok(u) = mesh.flip_undoable(h) {
-                    undos.push(u);
+                } else if mesh.can_flip(h) {
+                    // Half the flips after evaluating them, so their values are remembered.
+                    if step % 2 == 0 {
+                        c.flip_delta_memo(&mesh, &pos, h, &mut memo);
+                    }
+                    undos.push(mesh.flip_undoable(h).unwrap());
+                    memo.flipped(&mesh, h);
                 }
             }
         }
