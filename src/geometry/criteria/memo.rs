@@ -2,7 +2,7 @@
 //!
 //! MEFA's depth-first search evaluates dozens of flips around one edge, and neighbouring
 //! searches overlap, so the same normals and edge terms were computed over and over: they
-//! were most of the optimisation's time. Entries are indexed by face and half-edge slot and
+//! were most of the optimisation's time. Entries are found by face and half-edge id and
 //! carry the vertex ids they were computed from, so an entry made stale by a flip, a split
 //! or a vertex removal is recognised and recomputed: nobody has to tell the memo what
 //! changed, and a hit returns exactly the value a fresh computation would (same formula,
@@ -21,7 +21,14 @@ use super::edge_terms::{stored_after_flip, EdgeTerm};
 const EMPTY_FACE: [u32; 3] = [0; 3];
 const EMPTY_EDGE: [u32; 4] = [0; 4];
 
-/// Two entries per slot, the latest first: a search flips an edge and back again, so each
+/// Sets of entries, chosen by face or half-edge id modulo their number: a bounded cache, not
+/// a table of the mesh, so a memo costs the same few megabytes at any n (one per thread in
+/// the parallel search) and its entries stay in cache. The key alone determines the value,
+/// so sharing a set between ids only costs misses.
+const NORMAL_SETS: usize = 1 << 15;
+const TERM_SETS: usize = 1 << 16;
+
+/// Two entries per set, the latest first: a search flips an edge and back again, so each
 /// slot alternates between two keys, and one entry would lose the other on every visit.
 type Ways<K, V> = [(K, V); 2];
 
@@ -58,10 +65,11 @@ fn key_of(mesh: &Mesh, h: HalfEdgeId) -> [u32; 4] {
 }
 
 /// Face normals by face id and edge terms by half-edge id, each with its key.
-#[derive(Clone, Default)]
+#[derive(Clone)]
 pub struct DeltaMemo {
     normals: Vec<Ways<[u32; 3], Vector3<f64>>>,
     terms: Vec<Ways<[u32; 4], f64>>,
+    sets: (usize, usize),
     /// What the last flip evaluated would make, with the keys it would have.
     made: Option<Made>,
 }
@@ -74,20 +82,31 @@ struct Made {
     terms: [([u32; 4], f64); 5],
 }
 
+impl Default for DeltaMemo {
+    fn default() -> Self {
+        DeltaMemo::new()
+    }
+}
+
 impl DeltaMemo {
-    /// An empty memo; it grows to the mesh's size on first use.
+    /// An empty memo; its sets are allocated on first use.
     pub fn new() -> DeltaMemo {
-        DeltaMemo::default()
+        DeltaMemo::with_sets(NORMAL_SETS, TERM_SETS)
+    }
+
+    fn with_sets(normals: usize, terms: usize) -> DeltaMemo {
+        DeltaMemo {
+            normals: Vec::new(),
+            terms: Vec::new(),
+            sets: (normals, terms),
+            made: None,
+        }
     }
 
     /// The normal of face `f` (as [`normal`] of its corners).
     pub fn normal(&mut self, mesh: &Mesh, pos: &[Point], f: u32) -> Vector3<f64> {
         let key = mesh.face(f);
-        if self.normals.len() <= f as usize {
-            let n = mesh.n_faces().max(f as usize + 1);
-            self.normals.resize(n, [(EMPTY_FACE, Vector3::zeros()); 2]);
-        }
-        let ways = &mut self.normals[f as usize];
+        let ways = self.normal_ways(f);
         if let Some(n) = find(ways, &key) {
             return n;
         }
@@ -141,10 +160,9 @@ impl DeltaMemo {
             .into_iter()
             .zip(made.normals)
         {
-            if let Some(ways) = self.normals.get_mut(f as usize) {
-                if mesh.face(f) == key && find(ways, &key).is_none() {
-                    remember(ways, key, n);
-                }
+            let ways = self.normal_ways(f);
+            if mesh.face(f) == key && find(ways, &key).is_none() {
+                remember(ways, key, n);
             }
         }
         // The new edge from both sides (a term is symmetric), then the quadrilateral's edges
@@ -157,10 +175,9 @@ impl DeltaMemo {
             .zip(made.terms)
             .chain([(t, (twin_key, made.terms[0].1))]);
         for (e, (key, value)) in entries {
-            if let Some(ways) = self.terms.get_mut(e as usize) {
-                if key_of(mesh, e) == key && find(ways, &key).is_none() {
-                    remember(ways, key, value);
-                }
+            let ways = self.term_ways(e);
+            if key_of(mesh, e) == key && find(ways, &key).is_none() {
+                remember(ways, key, value);
             }
         }
     }
@@ -169,17 +186,27 @@ impl DeltaMemo {
     pub fn term(&mut self, mesh: &Mesh, pos: &[Point], h: HalfEdgeId, term: EdgeTerm) -> f64 {
         let t = mesh.twin(h);
         let key = key_of(mesh, h);
-        if self.terms.len() <= h as usize {
-            let n = mesh.n_halfedges().max(h as usize + 1);
-            self.terms.resize(n, [(EMPTY_EDGE, 0.0); 2]);
-        }
-        if let Some(v) = find(&mut self.terms[h as usize], &key) {
+        if let Some(v) = find(self.term_ways(h), &key) {
             return v;
         }
         let n1 = self.normal(mesh, pos, mesh.face_of(h));
         let n2 = self.normal(mesh, pos, mesh.face_of(t));
         let value = term(&pos[key[0] as usize], &pos[key[1] as usize], &n1, &n2);
-        remember(&mut self.terms[h as usize], key, value)
+        remember(self.term_ways(h), key, value)
+    }
+
+    fn normal_ways(&mut self, f: u32) -> &mut Ways<[u32; 3], Vector3<f64>> {
+        if self.normals.is_empty() {
+            self.normals = vec![[(EMPTY_FACE, Vector3::zeros()); 2]; self.sets.0];
+        }
+        &mut self.normals[f as usize % self.sets.0]
+    }
+
+    fn term_ways(&mut self, h: HalfEdgeId) -> &mut Ways<[u32; 4], f64> {
+        if self.terms.is_empty() {
+            self.terms = vec![[(EMPTY_EDGE, 0.0); 2]; self.sets.1];
+        }
+        &mut self.terms[h as usize % self.sets.1]
     }
 }
 
@@ -204,9 +231,12 @@ mod tests {
 
     #[test]
     fn stale_entries_are_recomputed_through_flips_and_unflips() {
-        for c in [&MeanCurvature as &dyn FlipCriterion, &AngleBetweenNormals] {
+        let criteria = [&MeanCurvature as &dyn FlipCriterion, &AngleBetweenNormals];
+        // Tiny memos too, where faces and half-edges share sets.
+        let sizes = [(NORMAL_SETS, TERM_SETS), (3, 5)];
+        for (c, sets) in criteria.into_iter().flat_map(|c| sizes.map(|s| (c, s))) {
             let (mut mesh, pos) = bumpy_mesh();
-            let mut memo = DeltaMemo::new();
+            let mut memo = DeltaMemo::with_sets(sets.0, sets.1);
             let mut undos = Vec::new();
             let mut state = 12345u64;
             for step in 0..300 {
