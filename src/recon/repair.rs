@@ -39,9 +39,14 @@ const CROWDED: f64 = 0.75;
 /// vertices: 14.3 ‰ uncapped, 4.0 ‰ at 8,192, 0.96 ‰ at 4,096, 21 ‰ at 2,048; a 100k-point
 /// sphere's repair took 29 s instead of 94 s).
 const MAX_REGION: usize = 4096;
-/// Refused passes after which repair gives up; together with taking out at most as many
-/// points as there are in all, this bounds repair to about the cost of one more completion.
+/// Refused passes after which repair gives up.
 const MAX_REFUSED: usize = 3;
+/// Repair takes out at most this many times as many points as there are, in all passes:
+/// about the cost of two more completions. With one, the budget, not a refusal, ended
+/// repair on the bunny's 20k random points while its passes still lowered the energy
+/// (51.5 → 49.6 with two; Hausdorff 11.3 → 3.3 ‰) and on a 2k cube (76.7 → 64.1;
+/// 39.6 → 33.0 ‰); on the 9 other inputs of the guard suite it changed nothing.
+const MAX_WORK: usize = 2;
 
 /// What repair did.
 #[derive(Clone, Copy, Debug, Default, serde::Serialize)]
@@ -254,7 +259,7 @@ pub fn repair(
     // Vertices of regions whose pass was refused: left alone from then on.
     let mut blocked = vec![false; pos.len()];
     let (mut work, mut refused) = (0, 0);
-    while work < pos.len() && refused < MAX_REFUSED {
+    while work < MAX_WORK * pos.len() && refused < MAX_REFUSED {
         let targets = region(mesh, pos, &tree, &long, &blocked, budget);
         if targets.is_empty() {
             break;
