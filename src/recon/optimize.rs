@@ -53,8 +53,8 @@ pub struct FlipStats {
 }
 
 /// What the optimisation runs of one start carry from one to the next: the counters, and the
-/// memo of the criterion's local terms the sequential flip search reuses (valid for one `pos`:
-/// a session never outlives its point set).
+/// memo of the criterion's local terms the sequential flip search reuses (valid for one `pos`
+/// and one criterion: a session never outlives its start).
 #[derive(Default)]
 pub struct FlipSession {
     /// Counters so far.

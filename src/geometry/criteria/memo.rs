@@ -8,7 +8,7 @@
 //! changed, and a hit returns exactly the value a fresh computation would (same formula,
 //! same order of operations), so using it changes no decision.
 //!
-//! A memo is only valid for the one `pos` array it was filled with.
+//! A memo is only valid for the one `pos` array and the one criterion it was filled with.
 
 use super::normal;
 use crate::geometry::Point;
