@@ -125,12 +125,7 @@ impl DeltaMemo {
         terms: [f64; 5],
     ) {
         let t = mesh.twin(h);
-        let (a, b, c, d) = (
-            mesh.origin(h),
-            mesh.target(h),
-            mesh.opposite(h),
-            mesh.opposite(t),
-        );
+        let [a, b, c, d] = key_of(mesh, h);
         let across = |e: HalfEdgeId| mesh.opposite(mesh.twin(e));
         let after = |f: HalfEdgeId, corners: [u32; 3]| stored_after_flip(mesh, f, corners);
         self.made = Some(Made {
