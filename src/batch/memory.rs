@@ -10,7 +10,9 @@
 //!   Slurm job or container limit is respected; the default budget is 60% of it;
 //! - an input's estimate is [`BASE_BYTES`] + [`BYTES_PER_POINT`] × its estimated point count
 //!   (measured with the default two concurrent starts: reconstruction peaks at about
-//!   1.8–2.7 KiB per point over a ~15 MiB process on 2k–100k point scans); the point count comes from the header where the format has one
+//!   1.8–2.7 KiB per point over a ~15 MiB process on 2k–100k point scans, 1.9 KiB at 1M, plus
+//!   about 20 MiB of flip-search memos per input (1k points peak at 34 MiB), within
+//!   `BASE_BYTES`); the point count comes from the header where the format has one
 //!   (PLY `element vertex`, OFF counts, binary STL triangle count), otherwise from the file
 //!   size and the share of point lines in its first 64 KiB, summed over a stack's slices.
 //!   Estimates never fail: an unreadable input (which will fail anyway) costs `BASE_BYTES`;
