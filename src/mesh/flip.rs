@@ -39,6 +39,12 @@ impl Mesh {
     /// `d -> c`. Refused, leaving the mesh unchanged, when `c-d` exists.
     pub fn flip(&mut self, h: HalfEdgeId) -> Result<HalfEdgeId, FlipError> {
         self.flip_check(h)?;
+        self.rewire(h);
+        Ok(h)
+    }
+
+    /// The flip itself, once `flip_check` has passed.
+    fn rewire(&mut self, h: HalfEdgeId) {
         let t = self.twin(h);
         let (hn, hp, tn, tp) = (self.next(h), self.prev(h), self.next(t), self.prev(t));
         let (a, b, c, d) = (
@@ -57,7 +63,6 @@ impl Mesh {
         self.pair(tn, x_ca); // c->a
         self.pair(tp, y_ad); // a->d
         self.set_out([(a, tp), (b, hp), (c, h), (d, t)]);
-        Ok(h)
     }
 
     /// Flips like [`flip`](Self::flip) and returns what [`unflip`](Self::unflip) needs to
@@ -77,7 +82,8 @@ impl Mesh {
             let v = self.origin[e as usize];
             (v, self.out[v as usize])
         });
-        self.flip(h)?;
+        // Checked above: the edge-existence walk is the costly part of a trial flip.
+        self.rewire(h);
         Ok(undo)
     }
 
