@@ -59,6 +59,7 @@ pub fn shape_mesh(shape: Shape) -> IndexedMesh {
         Shape::Sphere => data::sphere(1.0),
         Shape::Ellipsoid => data::ellipsoid(1.0, 0.7, 0.5),
         Shape::Cube => data::cube(2.0),
+        Shape::TiltedCube => data::tilted_cube(2.0),
         Shape::Dumbbell => data::dumbbell(),
         Shape::Blob => data::blob(0),
     }

@@ -104,6 +104,8 @@ pub enum Shape {
     Ellipsoid,
     /// Cube of edge 2, 30k faces.
     Cube,
+    /// The cube turned off the axes: faces flat only to rounding.
+    TiltedCube,
     /// The dumb-bell surface of revolution.
     Dumbbell,
     /// The star-shaped blob of seed 0.
@@ -400,13 +402,14 @@ fn parse_ref(key: &str, s: &str) -> Result<MeshRef, SpecError> {
             "sphere" => Shape::Sphere,
             "ellipsoid" => Shape::Ellipsoid,
             "cube" => Shape::Cube,
+            "tilted-cube" => Shape::TiltedCube,
             "dumbbell" => Shape::Dumbbell,
             "blob" => Shape::Blob,
             _ => {
                 return err(
                     key,
                     format!(
-                        "unknown shape {name:?}; expected sphere, ellipsoid, cube, dumbbell or blob"
+                        "unknown shape {name:?}; expected sphere, ellipsoid, cube, tilted-cube, dumbbell or blob"
                     ),
                 )
             }

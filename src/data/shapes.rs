@@ -42,6 +42,22 @@ pub fn cube(side: f64) -> IndexedMesh {
     cube_grid(side, CUBE_CELLS)
 }
 
+/// The default cube turned by a fixed rotation about an axis in no coordinate plane, so that
+/// each face is flat only to rounding: points sampled on it are coplanar to 1e-16, not
+/// exactly, as on a scan of a flat wall or a mesh from CAD. The axis-aligned cube's faces are
+/// exactly planar, which exact predicates treat as the easy case.
+pub fn tilted_cube(side: f64) -> IndexedMesh {
+    let turn = nalgebra::Rotation3::from_axis_angle(
+        &nalgebra::Unit::new_normalize(Vector::new(1.0, 2.0, 3.0)),
+        0.7,
+    );
+    let mut mesh = cube(side);
+    for p in &mut mesh.vertices {
+        *p = turn * *p;
+    }
+    mesh
+}
+
 /// The cube of edge `side` centred at the origin with each face a `cells` × `cells` grid of
 /// squares split into two triangles; `cells = 1` is the 12-triangle cube.
 ///
@@ -254,6 +270,7 @@ mod tests {
             ("ellipsoid", ellipsoid(1.0, 2.0, 4.0)),
             ("cube", cube(3.0)),
             ("cube1", cube_grid(1.0, 1)),
+            ("tilted cube", tilted_cube(2.0)),
             ("blob0", blob(0)),
             ("blob7", blob(7)),
             ("geodesic1", geodesic_sphere(1.0, 1)),

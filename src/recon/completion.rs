@@ -2,7 +2,9 @@
 //! star of their nearest mesh vertex, chosen by the visibility kinds of §8.2.3 in order
 //! (perpendicular foot inside, all new triangles acute, least summed distance). Where the
 //! thesis gives up — no visible face in that star — the search widens: the stars of the
-//! nearest dozen vertices, then every face within growing distance (Embree boxes). Rounds:
+//! nearest dozen vertices, then every face within growing distance (Embree boxes). Where
+//! it would settle for a face whose triangle does not contain the point's foot, a closer
+//! face that does is preferred (beyond the thesis; see [`squarely_closer`]). Rounds:
 //! all waiting points search in parallel against the frozen mesh, then are applied in order;
 //! the mesh is optimised after each round.
 
@@ -16,7 +18,7 @@ use super::insert::apply_round;
 use super::optimize::{optimize, FlipSession, OptimizeSettings};
 use super::oracle::ContactOracle;
 use super::progress::Progress;
-use super::visibility::{best_among, Placement, Ranking};
+use super::visibility::{best_among, first_free, ranked_sites, Placement, Ranking};
 use super::ReconError;
 
 /// Vertices whose stars the widened search looks at.
@@ -42,31 +44,74 @@ fn find_site(
     let pp = &pos[p as usize];
     let near = tree.nearest(pp, WIDE_STARS);
     let (d2, v) = *near.first()?;
-    if let Some(pl) = best_among(mesh, pos, oracle, mesh.star_faces(v), p, 3, ranking) {
-        return Some(pl);
+    let mut best = best_among(mesh, pos, oracle, mesh.star_faces(v), p, 3, ranking);
+    if best.is_none_or(|b| b.kind > 1) {
+        let mut faces: Vec<u32> = near[1..]
+            .iter()
+            .flat_map(|&(_, w)| mesh.star_faces(w))
+            .collect();
+        faces.sort_unstable();
+        faces.dedup();
+        // With a site in hand, only a kind-1 face is worth the exact tests.
+        let max_kind = if best.is_some() { 1 } else { 3 };
+        let wide = best_among(mesh, pos, oracle, faces, p, max_kind, ranking);
+        best = better(best, wide, ranking);
     }
-    let mut faces: Vec<u32> = near[1..]
-        .iter()
-        .flat_map(|&(_, w)| mesh.star_faces(w))
-        .collect();
-    faces.sort_unstable();
-    faces.dedup();
-    if let Some(pl) = best_among(mesh, pos, oracle, faces.iter().copied(), p, 3, ranking) {
-        return Some(pl);
+    if let Some(b) = best {
+        if b.kind > 1 {
+            let closer = squarely_closer(mesh, pos, oracle, p, &b, ranking);
+            best = better(best, closer, ranking);
+        }
+        return best;
     }
     // Faces by distance: all within r, r growing; only faces of the current mesh count.
     let mut r = 2.0 * d2.sqrt().max(f64::MIN_POSITIVE);
     for _ in 0..4 {
-        let d = nalgebra::Vector3::repeat(r);
-        let mut cands = Vec::new();
-        oracle.faces_near(&(pp - d), &(pp + d), &mut cands);
-        cands.retain(|&f| (f as usize) < mesh.n_faces());
+        let cands = faces_within(mesh, oracle, pp, r);
         if let Some(pl) = best_among(mesh, pos, oracle, cands, p, 3, ranking) {
             return Some(pl);
         }
         r *= 3.0;
     }
     None
+}
+
+/// The better of two optional placements (`a` on a tie).
+fn better(a: Option<Placement>, b: Option<Placement>, ranking: Ranking) -> Option<Placement> {
+    match (a, b) {
+        (Some(x), Some(y)) if y.better_than(&x, ranking) => Some(y),
+        (None, y) => y,
+        (x, _) => x,
+    }
+}
+
+/// A face closer to `p` than `found` whose triangle contains the foot of `p` (kind 1), if
+/// one is free: the nearest vertices' stars can miss the face a point lies on. On a flat
+/// region, the triangle under a point often has none of the point's nearest vertices as a
+/// corner, and the stars then offer only faces beside it, from which the point's new
+/// triangles fold back over the face it lies on (a rotated cube's 2k random points: 1,620
+/// such placements, a fold for most, where a free kind-1 face lay within 1e-16).
+fn squarely_closer(
+    mesh: &Mesh,
+    pos: &[Point],
+    oracle: &ContactOracle,
+    p: u32,
+    found: &Placement,
+    ranking: Ranking,
+) -> Option<Placement> {
+    let cands = faces_within(mesh, oracle, &pos[p as usize], found.distance);
+    let mut sites = ranked_sites(mesh, pos, cands, p, 1, ranking);
+    sites.retain(|s| s.distance < found.distance);
+    first_free(mesh, pos, oracle, &sites, p)
+}
+
+/// The faces of the current mesh whose boxes meet the cube of half-side `r` about `p`.
+fn faces_within(mesh: &Mesh, oracle: &ContactOracle, p: &Point, r: f64) -> Vec<u32> {
+    let d = nalgebra::Vector3::repeat(r);
+    let mut cands = Vec::new();
+    oracle.faces_near(&(p - d), &(p + d), &mut cands);
+    cands.retain(|&f| (f as usize) < mesh.n_faces());
+    cands
 }
 
 /// Inserts every point of `groups`, group after group (a point that fits nowhere yet moves

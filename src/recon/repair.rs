@@ -352,8 +352,10 @@ mod tests {
 
     #[test]
     fn repair_shortens_long_edges_and_brings_the_mesh_closer() {
+        // A sample on which repair keeps a pass (seed 5's did until the completion's site
+        // search changed; it now needs none).
         let truth = blob(5);
-        let pts = random_on_surface(&truth, 1500, 5);
+        let pts = random_on_surface(&truth, 1500, 6);
         // One start each, so the repair is all that differs.
         let single = ReconOptions {
             starts: 1,

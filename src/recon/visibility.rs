@@ -53,12 +53,19 @@ pub enum Ranking {
 
 impl Placement {
     /// Orders placements: kind first, then by `ranking`.
-    pub fn better_than(&self, other: &Placement, ranking: Ranking) -> bool {
+    pub fn order(&self, other: &Placement, ranking: Ranking) -> std::cmp::Ordering {
         let key = |p: &Placement| match ranking {
             Ranking::Distance => p.distance,
             Ranking::Spread => p.spread,
         };
-        (self.kind, key(self)) < (other.kind, key(other))
+        self.kind
+            .cmp(&other.kind)
+            .then_with(|| key(self).total_cmp(&key(other)))
+    }
+
+    /// Whether this placement is strictly better than `other`.
+    pub fn better_than(&self, other: &Placement, ranking: Ranking) -> bool {
+        self.order(other, ranking).is_lt()
     }
 }
 
@@ -116,26 +123,18 @@ pub fn site_is_free(
     tris.iter().all(|&t| oracle.is_free(pos, t, &removed))
 }
 
-/// The placement of point `p` into face `f`, if the face is visible from it with a kind no
-/// worse than `max_kind` (the cheap kind test runs before the exact visibility test).
-pub fn evaluate_face(
-    mesh: &Mesh,
-    pos: &[Point],
-    oracle: &ContactOracle,
-    f: FaceId,
-    p: u32,
-    max_kind: u8,
-) -> Option<Placement> {
+/// The placement of point `p` into face `f` if its kind is no worse than `max_kind`,
+/// before any exact test: whether the site is free is [`site_is_free`]'s to say.
+fn placement(mesh: &Mesh, pos: &[Point], f: FaceId, p: u32, max_kind: u8) -> Option<Placement> {
     let pp = &pos[p as usize];
+    let [a, b, c] = mesh.face(f).map(|v| pos[v as usize]);
     let site = match edge_containing(mesh, pos, f, pp) {
         Some(h) => Site::Edge(h),
         None => Site::Face(f),
     };
-    let (tris, _) = site_triangles(mesh, site, p);
-    let [a, b, c] = mesh.face(f).map(|v| pos[v as usize]);
     let kind = if foot_inside(pp, &a, &b, &c) {
         1
-    } else if tris.iter().all(|t| {
+    } else if site_triangles(mesh, site, p).0.iter().all(|t| {
         let [x, y, z] = t.map(|v| pos[v as usize]);
         acute(&x, &y, &z)
     }) {
@@ -143,20 +142,49 @@ pub fn evaluate_face(
     } else {
         3
     };
-    if kind > max_kind || !site_is_free(mesh, pos, oracle, site, p) {
-        return None;
-    }
-    let distance = (pp - closest_point_on_triangle(pp, &a, &b, &c)).norm();
-    let spread = (pp - a).norm() + (pp - b).norm() + (pp - c).norm();
-    Some(Placement {
+    (kind <= max_kind).then(|| Placement {
         site,
         kind,
-        distance,
-        spread,
+        distance: (pp - closest_point_on_triangle(pp, &a, &b, &c)).norm(),
+        spread: (pp - a).norm() + (pp - b).norm() + (pp - c).norm(),
     })
 }
 
-/// The best visible placement of `p` among `faces`, by kind then distance.
+/// The sites of `p` in `faces` of kind at most `max_kind`, best first (kind, then
+/// `ranking`; ties keep the order of `faces`), not yet checked for being free.
+pub fn ranked_sites(
+    mesh: &Mesh,
+    pos: &[Point],
+    faces: impl IntoIterator<Item = FaceId>,
+    p: u32,
+    max_kind: u8,
+    ranking: Ranking,
+) -> Vec<Placement> {
+    let mut sites: Vec<Placement> = faces
+        .into_iter()
+        .filter_map(|f| placement(mesh, pos, f, p, max_kind))
+        .collect();
+    sites.sort_by(|x, y| x.order(y, ranking));
+    sites
+}
+
+/// The first of `sites` that is free (exact): the best, when they are ranked.
+pub fn first_free(
+    mesh: &Mesh,
+    pos: &[Point],
+    oracle: &ContactOracle,
+    sites: &[Placement],
+    p: u32,
+) -> Option<Placement> {
+    sites
+        .iter()
+        .find(|s| site_is_free(mesh, pos, oracle, s.site, p))
+        .copied()
+}
+
+/// The best visible placement of `p` among `faces`, by kind then `ranking`. The exact
+/// tests, which dominate (points on a plane make every one exact arithmetic), run best
+/// first and stop at the first free site.
 pub fn best_among(
     mesh: &Mesh,
     pos: &[Point],
@@ -166,13 +194,71 @@ pub fn best_among(
     max_kind: u8,
     ranking: Ranking,
 ) -> Option<Placement> {
-    let mut best: Option<Placement> = None;
-    for f in faces {
-        if let Some(c) = evaluate_face(mesh, pos, oracle, f, p, max_kind) {
-            if best.is_none_or(|b| c.better_than(&b, ranking)) {
+    let sites = ranked_sites(mesh, pos, faces, p, max_kind, ranking);
+    first_free(mesh, pos, oracle, &sites, p)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::criteria::test_support::bumpy_mesh;
+
+    /// The best free site by trying every face, as the search did before it stopped early.
+    fn best_by_trying_all(
+        mesh: &Mesh,
+        pos: &[Point],
+        oracle: &ContactOracle,
+        p: u32,
+        max_kind: u8,
+        ranking: Ranking,
+    ) -> Option<Placement> {
+        let mut best: Option<Placement> = None;
+        for f in 0..mesh.n_faces() as u32 {
+            let Some(c) = placement(mesh, pos, f, p, max_kind) else {
+                continue;
+            };
+            if site_is_free(mesh, pos, oracle, c.site, p)
+                && best.is_none_or(|b| c.better_than(&b, ranking))
+            {
                 best = Some(c);
             }
         }
+        best
     }
-    best
+
+    #[test]
+    fn stopping_at_the_first_free_ranked_site_finds_the_best_free_site() {
+        let (base, mut pos) = bumpy_mesh();
+        let p = pos.len() as u32;
+        pos.push(Point::origin());
+        let mesh = Mesh::from_faces(pos.len(), &base.faces()).unwrap();
+        let all = || 0..mesh.n_faces() as u32;
+        let mut found = [0; 4];
+        let mut first_not_free = 0;
+        // Points inside, outside and near the surface, so that the best site is often not
+        // free and some points see no face at all.
+        for i in 0..400 {
+            let t = f64::from(i);
+            let r = 0.3 + 1.4 * ((t * 0.618_034).fract());
+            let dir = Point::new((t * 1.3).sin(), (t * 0.7).cos(), (t * 2.1).sin()).coords;
+            pos[p as usize] = Point::from(r * dir.normalize());
+            let oracle = ContactOracle::new(&mesh, &pos).unwrap();
+            for ranking in [Ranking::Spread, Ranking::Distance] {
+                for max_kind in [1, 3] {
+                    let got = best_among(&mesh, &pos, &oracle, all(), p, max_kind, ranking);
+                    let want = best_by_trying_all(&mesh, &pos, &oracle, p, max_kind, ranking);
+                    assert_eq!(got.map(|s| s.site), want.map(|s| s.site), "point {i}");
+                    let ranked = ranked_sites(&mesh, &pos, all(), p, max_kind, ranking);
+                    if ranked.first().map(|s| s.site) != got.map(|s| s.site) {
+                        first_not_free += 1;
+                    }
+                    found[got.map_or(0, |s| s.kind as usize)] += 1;
+                }
+            }
+        }
+        // Every outcome occurs: no site, each of the three kinds, and a best-ranked site
+        // that is not free.
+        assert!(found.iter().all(|&k| k > 0), "{found:?}");
+        assert!(first_not_free > 0);
+    }
 }
