@@ -28,11 +28,12 @@ fn face_normal(positions: &[Point], f: &[u32; 3]) -> Vector {
     crate::geometry::criteria::normal(&a, &b, &c)
 }
 
-/// The total absolute mean curvature `Σ_e |β_e|·‖e‖` over edges with exactly two faces.
+/// For every edge with exactly two faces, in a fixed order: the angle between its faces'
+/// normals (0 flat, π folded back) and its length.
 ///
 /// # Panics
 /// If a face refers to a vertex that does not exist.
-pub fn mean_curvature_energy(positions: &[Point], faces: &[[u32; 3]]) -> f64 {
+pub fn edge_bends(positions: &[Point], faces: &[[u32; 3]]) -> Vec<(f64, f64)> {
     // Every side of every face, keyed by its undirected edge; sorting groups an edge's
     // faces together in a deterministic order.
     let mut sides: Vec<(u32, u32, u32)> = faces
@@ -47,16 +48,28 @@ pub fn mean_curvature_energy(positions: &[Point], faces: &[[u32; 3]]) -> f64 {
         .filter(|(a, b, _)| a != b)
         .collect();
     sides.par_sort_unstable();
-    let mut total = 0.0;
-    for group in sides.chunk_by(|x, y| (x.0, x.1) == (y.0, y.1)) {
-        if let [(a, b, f), (_, _, g)] = group {
-            let n1 = face_normal(positions, &faces[*f as usize]);
-            let n2 = face_normal(positions, &faces[*g as usize]);
-            let length = (positions[*b as usize] - positions[*a as usize]).norm();
-            total += angle_between(&n1, &n2) * length;
-        }
-    }
-    total
+    sides
+        .chunk_by(|x, y| (x.0, x.1) == (y.0, y.1))
+        .filter_map(|group| match group {
+            [(a, b, f), (_, _, g)] => {
+                let n1 = face_normal(positions, &faces[*f as usize]);
+                let n2 = face_normal(positions, &faces[*g as usize]);
+                let length = (positions[*b as usize] - positions[*a as usize]).norm();
+                Some((angle_between(&n1, &n2), length))
+            }
+            _ => None,
+        })
+        .collect()
+}
+
+/// The total absolute mean curvature `Σ_e |β_e|·‖e‖` over edges with exactly two faces.
+///
+/// # Panics
+/// If a face refers to a vertex that does not exist.
+pub fn mean_curvature_energy(positions: &[Point], faces: &[[u32; 3]]) -> f64 {
+    edge_bends(positions, faces)
+        .iter()
+        .fold(0.0, |total, (angle, length)| total + angle * length)
 }
 
 /// The total absolute Gaussian curvature `Σ_v (2K⁺(v) − K(v))` over vertices with faces.

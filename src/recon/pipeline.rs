@@ -527,28 +527,9 @@ mod tests {
         }
     }
 
-    /// The cosine of the angle between the normals of each edge's two faces.
-    fn edge_turns(mesh: &IndexedMesh) -> Vec<f64> {
-        let p = |v: u32| mesh.vertices[v as usize];
-        let normal = |f: usize| {
-            let [a, b, c] = mesh.faces[f].map(p);
-            (b - a).cross(&(c - a)).normalize()
-        };
-        let mut by_edge: std::collections::HashMap<(u32, u32), Vec<usize>> = Default::default();
-        for (i, f) in mesh.faces.iter().enumerate() {
-            for k in 0..3 {
-                let (u, v) = (f[k], f[(k + 1) % 3]);
-                by_edge.entry((u.min(v), u.max(v))).or_default().push(i);
-            }
-        }
-        by_edge
-            .values()
-            .map(|fs| normal(fs[0]).dot(&normal(fs[1])))
-            .collect()
-    }
-
     #[test]
     fn points_on_faces_flat_to_rounding_leave_few_folds() {
+        use std::f64::consts::PI;
         // Each face of the tilted cube is coplanar only to rounding, so exact predicates see
         // its points as in general position and allow flaps folded flat onto a face. The
         // nearest vertices' stars used to offer only such sites (1,620 of 5,150 placements
@@ -562,10 +543,11 @@ mod tests {
         };
         let r = reconstruct(&pts, &single, &Silent).unwrap();
         // Folds, where two faces turn by more than 120°, are rare (the old search: 129).
-        let folds = edge_turns(&r.mesh).iter().filter(|&&c| c < -0.5).count();
+        let bends = crate::eval::energy::edge_bends(&r.mesh.vertices, &r.mesh.faces);
+        let folds = bends.iter().filter(|b| b.0 > 2.0 * PI / 3.0).count();
         assert!(folds < 10, "{folds} folded edges");
         // The cube's own energy is 12 edges of length 2 bent by π/2: 12π.
-        let cube = 12.0 * std::f64::consts::PI;
+        let cube = 12.0 * PI;
         let energy = r.report.energy_after;
         assert!(energy < 1.2 * cube, "{energy}");
     }
