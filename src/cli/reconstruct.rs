@@ -170,9 +170,11 @@ pub fn run(args: &ReconstructArgs) -> Result<()> {
         );
         if opts.repair {
             println!(
-                "repair              {} long edges before, {} after ({} points re-inserted in {} passes)",
+                "repair              {} membrane and {} bridge edges before, {} and {} after ({} points re-inserted in {} passes)",
                 r.repair.long_edges_before,
+                r.repair.bridges_before,
                 r.repair.long_edges_after,
+                r.repair.bridges_after,
                 r.repair.reinserted,
                 r.repair.passes
             );

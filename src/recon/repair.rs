@@ -1,13 +1,15 @@
 //! Repair (beyond the thesis; open problem 8.3.1): take out the points around edges far longer
 //! than the sampling there, and insert them again.
 //!
-//! Insertion plus flips leaves "membranes" on dense scans: a few long triangles spanning a
-//! concavity whose points went in elsewhere, over a sheet of the true surface that blocks
-//! every flip to the short diagonals (bunny ears: edges 12× the local spacing, Hausdorff 90 ‰).
-//! No flip sequence the optimiser can see undoes that, but emptying the region can: every
-//! vertex within half an edge length of a long edge is flipped down to degree 3 and removed
-//! (each step exact-checked like any flip), then the removed points go back coarse to fine
-//! into the faces nearest them, and the region is optimised again.
+//! Insertion plus flips leaves two kinds of long edges no flip sequence the optimiser can see
+//! undoes. *Membranes*: a few long triangles spanning a concavity whose points went in
+//! elsewhere, over a sheet of the true surface that blocks every flip to the short diagonals
+//! (bunny ears: edges 12× the local spacing, Hausdorff 90 ‰). *Bridges*: triangles from one
+//! sheet of the surface to a nearby other one, across the empty gap between them, where the
+//! surface should fold round instead. Emptying the region undoes both: every vertex within
+//! half an edge length of a long edge is flipped down to degree 3 and removed (each step
+//! exact-checked like any flip), then the removed points go back coarse to fine into the
+//! faces nearest them, and the region is optimised again.
 //!
 //! A pass is kept only if it shortens the long edges without raising the criterion's energy;
 //! otherwise the mesh is restored, so repair never makes a result worse by either measure and
@@ -32,14 +34,17 @@ use super::{ReconError, Silent};
 const SPACING_NEIGHBOUR: usize = 8;
 /// An edge is long when it exceeds this many local spacings.
 const LONG: f64 = 2.0;
-/// An edge's middle is crowded when a point lies within this fraction of its half-length.
+/// A point is near an edge's middle within this fraction of its half-length.
 const CROWDED: f64 = 0.75;
+/// A point lies in a face's plane when closer to it than this fraction of the edge length:
+/// rounding, on planes that are flat only to rounding (a tilted cube: 1e-16).
+const FLAT: f64 = 1e-9;
 /// Points taken out per pass: a quarter of them, at most this many. Regions of a few thousand
 /// points re-grow well and keep a refused pass cheap on large inputs (bunny00's 37,706
 /// vertices: 14.3 ‰ uncapped, 4.0 ‰ at 8,192, 0.96 ‰ at 4,096, 21 ‰ at 2,048; a 100k-point
 /// sphere's repair took 29 s instead of 94 s).
 const MAX_REGION: usize = 4096;
-/// Refused passes after which repair gives up.
+/// Refused passes after which repair of one kind gives up.
 const MAX_REFUSED: usize = 3;
 /// Repair takes out at most this many times as many points as there are, in all passes:
 /// about the cost of two more completions. With one, the budget, not a refusal, ended
@@ -55,10 +60,14 @@ pub struct RepairStats {
     pub passes: u64,
     /// Points taken out and inserted again in kept passes.
     pub reinserted: u64,
-    /// Long edges before and after (see the module doc).
+    /// Long edges with points near their middle (membranes) before and after.
     pub long_edges_before: u64,
     /// Long edges after.
     pub long_edges_after: u64,
+    /// Bridges (see `Target::Bridge`) before, after the membranes were repaired.
+    pub bridges_before: u64,
+    /// Bridges after.
+    pub bridges_after: u64,
 }
 
 /// Distance from each point to its 8th nearest other point.
@@ -73,16 +82,47 @@ fn local_spacing(pos: &[Point], tree: &KdTree) -> Vec<f64> {
         .collect()
 }
 
-/// The long edges as (excess length, half-edge), longest excess first: edges longer than
-/// `LONG` local spacings whose middle has an input point closer than `CROWDED` half-lengths.
-/// The second test spares the edges that are long because the sampling is sparse there, as
-/// across a slice stack's end cap, where nothing lies near the middle of an edge; a membrane
-/// over a concavity has the concavity's points beneath it.
+/// Which long edges a repair pass goes after.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Target {
+    /// Long edges whose middle has an input point closer than `CROWDED` half-lengths, off
+    /// the plane of one of the edge's faces: a membrane over a concavity has the
+    /// concavity's points beneath it. The test spares the edges that are long because the
+    /// sampling is sparse there, as across a slice stack's end cap, where nothing lies near
+    /// the middle of an edge, and the slivers of a region flat to rounding, where the
+    /// points lie in the faces' planes.
+    Membrane,
+    /// Long edges with nothing near their middle that are also more than `LONG` times the
+    /// median edge at each endpoint: a bridge from one sheet of the surface to another
+    /// across the gap between them (bunny00's vertices: six edges 4× the median between
+    /// the two sides of a fold, the whole Hausdorff distance, 19.9 ‰). Across a slice gap
+    /// or an end cap, edges that long are the rule at their endpoints, not the exception.
+    Bridge,
+}
+
+impl Target {
+    /// The radius, in edge lengths, about an edge's middle within which a pass takes the
+    /// points out. A membrane's points lie beneath it, within half its length. A bridge's
+    /// region must also hold the two sheets around its ends, or the points go back the way
+    /// they were: on bunny00 a half-length region (13 points) re-grew the bridge, a full
+    /// length (337 points) undid it (19.9 → 0.52 ‰), and two lengths re-grew the sheets
+    /// worse (13.8 ‰).
+    fn reach(self) -> f64 {
+        match self {
+            Target::Membrane => 0.5,
+            Target::Bridge => 1.0,
+        }
+    }
+}
+
+/// The long edges of `target`'s kind as (excess length, half-edge), longest excess first:
+/// edges longer than `LONG` local spacings that pass `target`'s test.
 fn long_edges(
     mesh: &Mesh,
     pos: &[Point],
     tree: &KdTree,
     spacing: &[f64],
+    target: Target,
 ) -> Vec<(f64, HalfEdgeId)> {
     use rayon::prelude::*;
     let edges: Vec<HalfEdgeId> = mesh.edges().collect();
@@ -98,15 +138,48 @@ fn long_edges(
             }
             let mid = Point::from((pa.coords + pb.coords) / 2.0);
             let r2 = (CROWDED * len / 2.0).powi(2);
-            let crowded = tree
+            let planes = [h, mesh.twin(h)].map(|g| {
+                let [p, q, r] = mesh.face(mesh.face_of(g)).map(|v| pos[v as usize]);
+                (p, (q - p).cross(&(r - p)).normalize())
+            });
+            let near: Vec<Point> = tree
                 .nearest(&mid, 3)
                 .iter()
-                .any(|&(d2, v)| v != a && v != b && d2 < r2);
-            crowded.then_some((excess, h))
+                .filter(|&&(d2, v)| v != a && v != b && d2 < r2)
+                .map(|&(_, v)| pos[v as usize])
+                .collect();
+            // A point in the planes of both faces at the edge is on a region flat to
+            // rounding, where every triangulation is as close to the points: no target.
+            let beneath = near.iter().any(|w| {
+                planes
+                    .iter()
+                    .any(|(p, n)| (w - p).dot(n).abs() > FLAT * len)
+            });
+            let hit = match target {
+                Target::Membrane => beneath,
+                Target::Bridge => {
+                    near.is_empty()
+                        && [a, b]
+                            .into_iter()
+                            .all(|v| len > LONG * median_edge(mesh, pos, v))
+                }
+            };
+            hit.then_some((excess, h))
         })
         .collect();
     out.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
     out
+}
+
+/// The median length of the edges at `v`.
+fn median_edge(mesh: &Mesh, pos: &[Point], v: VertexId) -> f64 {
+    let p = pos[v as usize];
+    let mut lens: Vec<f64> = mesh
+        .outgoing(v)
+        .map(|h| (pos[mesh.target(h) as usize] - p).norm())
+        .collect();
+    let mid = lens.len() / 2;
+    *lens.select_nth_unstable_by(mid, f64::total_cmp).1
 }
 
 fn total_excess(edges: &[(f64, HalfEdgeId)]) -> f64 {
@@ -151,8 +224,8 @@ fn take_out(mesh: &mut Mesh, pos: &[Point], oracle: &mut ContactOracle, v: Verte
     true
 }
 
-/// The vertices near the long edges without a blocked endpoint, longest first, at most about
-/// `budget`.
+/// The vertices within `reach` edge lengths of the middles of the long edges without a
+/// blocked endpoint, longest first, at most about `budget`.
 fn region(
     mesh: &Mesh,
     pos: &[Point],
@@ -160,6 +233,7 @@ fn region(
     long: &[(f64, HalfEdgeId)],
     blocked: &[bool],
     budget: usize,
+    reach: f64,
 ) -> Vec<VertexId> {
     let mut seen = vec![false; pos.len()];
     let mut out = Vec::new();
@@ -170,7 +244,7 @@ fn region(
         }
         let (a, b) = (pos[u as usize], pos[v as usize]);
         let mid = Point::from((a.coords + b.coords) / 2.0);
-        let mut near = tree.within(&mid, 0.5 * (a - b).norm());
+        let mut near = tree.within(&mid, reach * (a - b).norm());
         near.extend([u, v]);
         for w in near {
             if !std::mem::replace(&mut seen[w as usize], true) {
@@ -233,7 +307,8 @@ fn pass(
 }
 
 /// Repairs `mesh` (every point of `pos` a vertex) region by region, keeping the passes that
-/// shorten the long edges without raising the energy.
+/// shorten the long edges without raising the energy: membranes first, then bridges, each
+/// with its own budget, so passes refused over one kind never use up the other's.
 pub fn repair(
     mesh: &mut Mesh,
     pos: &[Point],
@@ -248,52 +323,82 @@ pub fn repair(
             .collect(),
     );
     let spacing = local_spacing(pos, &tree);
-    let mut long = long_edges(mesh, pos, &tree, &spacing);
-    let mut out = RepairStats {
-        long_edges_before: long.len() as u64,
-        long_edges_after: long.len() as u64,
-        ..Default::default()
+    let mut out = RepairStats::default();
+    let ctx = Context {
+        pos,
+        tree: &tree,
+        spacing: &spacing,
+        settings,
     };
-    let budget = (pos.len() / 4).clamp(64, MAX_REGION);
-    let mut energy = settings.criterion.energy(mesh, pos);
-    // Vertices of regions whose pass was refused: left alone from then on.
-    let mut blocked = vec![false; pos.len()];
-    let (mut work, mut refused) = (0, 0);
-    while work < MAX_WORK * pos.len() && refused < MAX_REFUSED {
-        let targets = region(mesh, pos, &tree, &long, &blocked, budget);
-        if targets.is_empty() {
-            break;
-        }
-        work += targets.len();
-        let (saved_mesh, saved_stats) = (mesh.clone(), flips.stats);
-        let kept = match pass(mesh, pos, oracle, &targets, settings, flips) {
-            Ok(Some(n)) => {
-                let now = long_edges(mesh, pos, &tree, &spacing);
-                let e = settings.criterion.energy(mesh, pos);
-                let better = total_excess(&now) < total_excess(&long) && e <= energy;
-                if better {
-                    (long, energy) = (now, e);
-                    out.passes += 1;
-                    out.reinserted += n;
-                }
-                better
-            }
-            Ok(None) | Err(ReconError::Unplaced { .. }) => false,
-            Err(e) => return Err(e),
-        };
-        if !kept {
-            refused += 1;
-            *mesh = saved_mesh;
-            flips.stats = saved_stats;
-            for v in targets {
-                blocked[v as usize] = true;
-            }
-            // The oracle saw the refused pass's edits, not the restored mesh.
-            oracle.refresh(mesh, pos)?;
-        }
-    }
-    out.long_edges_after = long.len() as u64;
+    let membranes = ctx.repair_kind(mesh, oracle, flips, Target::Membrane, &mut out)?;
+    (out.long_edges_before, out.long_edges_after) = membranes;
+    let bridges = ctx.repair_kind(mesh, oracle, flips, Target::Bridge, &mut out)?;
+    (out.bridges_before, out.bridges_after) = bridges;
     Ok(out)
+}
+
+/// What every pass of one repair reads.
+struct Context<'a> {
+    pos: &'a [Point],
+    tree: &'a KdTree,
+    spacing: &'a [f64],
+    settings: OptimizeSettings<'a>,
+}
+
+impl Context<'_> {
+    /// Passes over the long edges of `target`'s kind until none is left unblocked, `MAX_REFUSED`
+    /// passes were refused or `MAX_WORK` is spent; returns their count before and after.
+    fn repair_kind(
+        &self,
+        mesh: &mut Mesh,
+        oracle: &mut ContactOracle,
+        flips: &mut FlipSession,
+        target: Target,
+        out: &mut RepairStats,
+    ) -> Result<(u64, u64), ReconError> {
+        let (pos, tree, spacing, settings) = (self.pos, self.tree, self.spacing, self.settings);
+        let mut long = long_edges(mesh, pos, tree, spacing, target);
+        let before = long.len() as u64;
+        let budget = (pos.len() / 4).clamp(64, MAX_REGION);
+        let mut energy = settings.criterion.energy(mesh, pos);
+        // Vertices of regions whose pass was refused: left alone from then on.
+        let mut blocked = vec![false; pos.len()];
+        let (mut work, mut refused) = (0, 0);
+        while work < MAX_WORK * pos.len() && refused < MAX_REFUSED {
+            let targets = region(mesh, pos, tree, &long, &blocked, budget, target.reach());
+            if targets.is_empty() {
+                break;
+            }
+            work += targets.len();
+            let (saved_mesh, saved_stats) = (mesh.clone(), flips.stats);
+            let kept = match pass(mesh, pos, oracle, &targets, settings, flips) {
+                Ok(Some(n)) => {
+                    let now = long_edges(mesh, pos, tree, spacing, target);
+                    let e = settings.criterion.energy(mesh, pos);
+                    let better = total_excess(&now) < total_excess(&long) && e <= energy;
+                    if better {
+                        (long, energy) = (now, e);
+                        out.passes += 1;
+                        out.reinserted += n;
+                    }
+                    better
+                }
+                Ok(None) | Err(ReconError::Unplaced { .. }) => false,
+                Err(e) => return Err(e),
+            };
+            if !kept {
+                refused += 1;
+                *mesh = saved_mesh;
+                flips.stats = saved_stats;
+                for v in targets {
+                    blocked[v as usize] = true;
+                }
+                // The oracle saw the refused pass's edits, not the restored mesh.
+                oracle.refresh(mesh, pos)?;
+            }
+        }
+        Ok((before, long.len() as u64))
+    }
 }
 
 #[cfg(test)]
@@ -333,6 +438,107 @@ mod tests {
             }
         }
         assert!(removed >= pos.len() / 2, "only {removed} vertices came out");
+    }
+
+    /// A closed tube of `rings` rings of 12 points, 6 apart, with fan caps: the band edges
+    /// are long (the 8th neighbour of a rim point is 1.73 away) and nothing lies near their
+    /// middles.
+    fn tube(rings: usize) -> (Mesh, Vec<Point>) {
+        const M: u32 = 12;
+        let mut pos: Vec<Point> = (0..rings)
+            .flat_map(|r| {
+                (0..M).map(move |i| {
+                    let t = std::f64::consts::TAU * f64::from(i) / f64::from(M);
+                    Point::new(t.cos(), t.sin(), 6.0 * r as f64)
+                })
+            })
+            .collect();
+        let ring = |r: usize, i: u32| r as u32 * M + i % M;
+        let (bottom, top) = (pos.len() as u32, pos.len() as u32 + 1);
+        pos.push(Point::new(0.0, 0.0, 0.0));
+        pos.push(Point::new(0.0, 0.0, 6.0 * (rings - 1) as f64));
+        let mut faces = Vec::new();
+        for i in 0..M {
+            faces.push([bottom, ring(0, i + 1), ring(0, i)]);
+            faces.push([top, ring(rings - 1, i), ring(rings - 1, i + 1)]);
+            for r in 0..rings - 1 {
+                faces.push([ring(r, i), ring(r, i + 1), ring(r + 1, i + 1)]);
+                faces.push([ring(r, i), ring(r + 1, i + 1), ring(r + 1, i)]);
+            }
+        }
+        (Mesh::from_faces(pos.len(), &faces).unwrap(), pos)
+    }
+
+    #[test]
+    fn bridges_are_long_edges_that_are_the_exception_at_both_ends() {
+        let count = |rings: usize, target: Target| {
+            let (mesh, pos) = tube(rings);
+            let tree = KdTree::new(
+                pos.iter()
+                    .enumerate()
+                    .map(|(i, p)| (*p, i as u32))
+                    .collect(),
+            );
+            let spacing = local_spacing(&pos, &tree);
+            long_edges(&mesh, &pos, &tree, &spacing, target).len()
+        };
+        // Two rings: every rim point has two rim edges and its cap's centre close by, so its
+        // two band edges are bridges, as between two sheets of a fold.
+        assert_eq!(count(2, Target::Bridge), 24);
+        // Three rings: at the middle ring band edges are the rule, as across slice gaps.
+        assert_eq!(count(3, Target::Bridge), 0);
+        // Nothing lies near any band edge's middle: no membranes either way.
+        assert_eq!(count(2, Target::Membrane) + count(3, Target::Membrane), 0);
+    }
+
+    #[test]
+    fn a_point_in_the_plane_of_both_faces_does_not_make_a_membrane() {
+        // A square (A B C D, with c by the middle of the diagonal A C) over an apex: the
+        // diagonal is long and c lies by its middle.
+        let pillow = |lift: f64| {
+            let turn = nalgebra::Rotation3::from_axis_angle(
+                &nalgebra::Unit::new_normalize(nalgebra::Vector3::new(1.0, 2.0, 3.0)),
+                0.7,
+            );
+            let pos: Vec<Point> = [
+                [0.0, 0.0, 0.0],
+                [1.0, 0.0, 0.0],
+                [1.0, 1.0, 0.0],
+                [0.0, 1.0, 0.0],
+                [0.5, 0.52, lift],
+                [0.5, 0.5, -1.0],
+            ]
+            .iter()
+            .map(|&[x, y, z]| turn * Point::new(x, y, z))
+            .collect();
+            let faces = [
+                [0, 1, 2],
+                [0, 2, 4],
+                [4, 2, 3],
+                [0, 4, 3],
+                [1, 0, 5],
+                [2, 1, 5],
+                [3, 2, 5],
+                [0, 3, 5],
+            ];
+            let mesh = Mesh::from_faces(pos.len(), &faces).unwrap();
+            let tree = KdTree::new(
+                pos.iter()
+                    .enumerate()
+                    .map(|(i, p)| (*p, i as u32))
+                    .collect(),
+            );
+            let long = long_edges(&mesh, &pos, &tree, &[0.1; 6], Target::Membrane);
+            long.iter().any(|&(_, h)| {
+                let mut ends = [mesh.origin(h), mesh.target(h)];
+                ends.sort_unstable();
+                ends == [0, 2]
+            })
+        };
+        // Flat only to rounding (the square is turned), c in the plane: no membrane.
+        assert!(!pillow(0.0));
+        // c off the plane of A B C: the diagonal spans over it.
+        assert!(pillow(0.05));
     }
 
     /// Largest and mean distance from the face centroids of `mesh` to `truth`.
