@@ -6,10 +6,10 @@
 //! elsewhere, over a sheet of the true surface that blocks every flip to the short diagonals
 //! (bunny ears: edges 12× the local spacing, Hausdorff 90 ‰). *Bridges*: triangles from one
 //! sheet of the surface to a nearby other one, across the empty gap between them, where the
-//! surface should fold round instead. Emptying the region undoes both: every vertex within
-//! half an edge length of a long edge is flipped down to degree 3 and removed (each step
-//! exact-checked like any flip), then the removed points go back coarse to fine into the
-//! faces nearest them, and the region is optimised again.
+//! surface should fold round instead. Emptying the region undoes both: every vertex near a
+//! long edge's middle (within half its length; a bridge's whole length) is flipped down to
+//! degree 3 and removed (each step exact-checked like any flip), then the removed points go
+//! back coarse to fine into the faces nearest them, and the region is optimised again.
 //!
 //! A pass is kept only if it shortens the long edges without raising the criterion's energy;
 //! otherwise the mesh is restored, so repair never makes a result worse by either measure and
