@@ -7,8 +7,8 @@
 //! (bunny ears: edges 12× the local spacing, Hausdorff 90 ‰). *Bridges*: triangles from one
 //! sheet of the surface to a nearby other one, across the empty gap between them, where the
 //! surface should fold round instead. Emptying the region undoes both: every vertex near a
-//! long edge's middle (within half its length; a bridge's whole length) is flipped down to
-//! degree 3 and removed (each step exact-checked like any flip), then the removed points go
+//! long edge (within half its length of its middle; about a bridge's ends too) is flipped
+//! down to degree 3 and removed (each step exact-checked like any flip), then the removed points go
 //! back coarse to fine into the faces nearest them, and the region is optimised again.
 //!
 //! A pass is kept only if it shortens the long edges without raising the criterion's energy;
@@ -39,6 +39,13 @@ const CROWDED: f64 = 0.75;
 /// A point lies in a face's plane when closer to it than this fraction of the edge length:
 /// rounding, on planes that are flat only to rounding (a tilted cube: 1e-16).
 const FLAT: f64 = 1e-9;
+/// A bridge's region also holds the points within this many local spacings of its two ends:
+/// the sheets it leaves, or the points go back the way they were. On bunny00 the points
+/// within half a bridge's length of its middle (13) grew the bridge again; with its ends'
+/// neighbourhoods (259 points) it was undone (19.9 → 0.52 ‰). A ball of a whole length about
+/// the middle did as well there, but on armadillo's 35-unit bridges it held 4,545 points
+/// and came back worse.
+const BRIDGE_ENDS: f64 = 3.0;
 /// Points taken out per pass: a quarter of them, at most this many. Regions of a few thousand
 /// points re-grow well and keep a refused pass cheap on large inputs (bunny00's 37,706
 /// vertices: 14.3 ‰ uncapped, 4.0 ‰ at 8,192, 0.96 ‰ at 4,096, 21 ‰ at 2,048; a 100k-point
@@ -98,21 +105,6 @@ enum Target {
     /// the two sides of a fold, the whole Hausdorff distance, 19.9 ‰). Across a slice gap
     /// or an end cap, edges that long are the rule at their endpoints, not the exception.
     Bridge,
-}
-
-impl Target {
-    /// The radius, in edge lengths, about an edge's middle within which a pass takes the
-    /// points out. A membrane's points lie beneath it, within half its length. A bridge's
-    /// region must also hold the two sheets around its ends, or the points go back the way
-    /// they were: on bunny00 a half-length region (13 points) re-grew the bridge, a full
-    /// length (337 points) undid it (19.9 → 0.52 ‰), and two lengths re-grew the sheets
-    /// worse (13.8 ‰).
-    fn reach(self) -> f64 {
-        match self {
-            Target::Membrane => 0.5,
-            Target::Bridge => 1.0,
-        }
-    }
 }
 
 /// The long edges of `target`'s kind as (excess length, half-edge), longest excess first:
@@ -224,16 +216,19 @@ fn take_out(mesh: &mut Mesh, pos: &[Point], oracle: &mut ContactOracle, v: Verte
     true
 }
 
-/// The vertices within `reach` edge lengths of the middles of the long edges without a
-/// blocked endpoint, longest first, at most about `budget`.
+/// The vertices near the long edges without a blocked endpoint (within half an edge's length
+/// of its middle, and for a bridge also within `BRIDGE_ENDS` local spacings of its ends),
+/// longest first, at most about `budget`.
+#[allow(clippy::too_many_arguments)]
 fn region(
     mesh: &Mesh,
     pos: &[Point],
     tree: &KdTree,
+    spacing: &[f64],
     long: &[(f64, HalfEdgeId)],
     blocked: &[bool],
     budget: usize,
-    reach: f64,
+    target: Target,
 ) -> Vec<VertexId> {
     let mut seen = vec![false; pos.len()];
     let mut out = Vec::new();
@@ -244,7 +239,12 @@ fn region(
         }
         let (a, b) = (pos[u as usize], pos[v as usize]);
         let mid = Point::from((a.coords + b.coords) / 2.0);
-        let mut near = tree.within(&mid, reach * (a - b).norm());
+        let mut near = tree.within(&mid, 0.5 * (a - b).norm());
+        if target == Target::Bridge {
+            for (w, p) in [(u, a), (v, b)] {
+                near.extend(tree.within(&p, BRIDGE_ENDS * spacing[w as usize]));
+            }
+        }
         near.extend([u, v]);
         for w in near {
             if !std::mem::replace(&mut seen[w as usize], true) {
@@ -365,7 +365,7 @@ impl Context<'_> {
         let mut blocked = vec![false; pos.len()];
         let (mut work, mut refused) = (0, 0);
         while work < MAX_WORK * pos.len() && refused < MAX_REFUSED {
-            let targets = region(mesh, pos, tree, &long, &blocked, budget, target.reach());
+            let targets = region(mesh, pos, tree, spacing, &long, &blocked, budget, target);
             if targets.is_empty() {
                 break;
             }
