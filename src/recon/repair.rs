@@ -8,8 +8,9 @@
 //! sheet of the surface to a nearby other one, across the empty gap between them, where the
 //! surface should fold round instead. Emptying the region undoes both: every vertex near a
 //! long edge (within half its length of its middle; about a bridge's ends too) is flipped
-//! down to degree 3 and removed (each step exact-checked like any flip), then the removed points go
-//! back coarse to fine into the faces nearest them, and the region is optimised again.
+//! down to degree 3 and removed (each step exact-checked like any flip), then the removed
+//! points go back coarse to fine into the faces nearest them, and the region is optimised
+//! again.
 //!
 //! A pass is kept only if it shortens the long edges without raising the criterion's energy;
 //! otherwise the mesh is restored, so repair never makes a result worse by either measure and
@@ -216,48 +217,6 @@ fn take_out(mesh: &mut Mesh, pos: &[Point], oracle: &mut ContactOracle, v: Verte
     true
 }
 
-/// The vertices near the long edges without a blocked endpoint (within half an edge's length
-/// of its middle, and for a bridge also within `BRIDGE_ENDS` local spacings of its ends),
-/// longest first, at most about `budget`.
-#[allow(clippy::too_many_arguments)]
-fn region(
-    mesh: &Mesh,
-    pos: &[Point],
-    tree: &KdTree,
-    spacing: &[f64],
-    long: &[(f64, HalfEdgeId)],
-    blocked: &[bool],
-    budget: usize,
-    target: Target,
-) -> Vec<VertexId> {
-    let mut seen = vec![false; pos.len()];
-    let mut out = Vec::new();
-    for &(_, h) in long {
-        let (u, v) = (mesh.origin(h), mesh.target(h));
-        if blocked[u as usize] || blocked[v as usize] {
-            continue;
-        }
-        let (a, b) = (pos[u as usize], pos[v as usize]);
-        let mid = Point::from((a.coords + b.coords) / 2.0);
-        let mut near = tree.within(&mid, 0.5 * (a - b).norm());
-        if target == Target::Bridge {
-            for (w, p) in [(u, a), (v, b)] {
-                near.extend(tree.within(&p, BRIDGE_ENDS * spacing[w as usize]));
-            }
-        }
-        near.extend([u, v]);
-        for w in near {
-            if !std::mem::replace(&mut seen[w as usize], true) {
-                out.push(w);
-            }
-        }
-        if out.len() >= budget {
-            break;
-        }
-    }
-    out
-}
-
 /// One pass: take out the region's points, put them back. `Ok(None)` when nothing could be
 /// taken out; `Err(Unplaced)` when some point found no place again (the caller restores).
 fn pass(
@@ -346,6 +305,46 @@ struct Context<'a> {
 }
 
 impl Context<'_> {
+    /// The vertices near the long edges without a blocked endpoint (within half an edge's
+    /// length of its middle, and for a bridge also within `BRIDGE_ENDS` local spacings of
+    /// its ends), longest first, at most about `budget`.
+    fn region(
+        &self,
+        mesh: &Mesh,
+        long: &[(f64, HalfEdgeId)],
+        blocked: &[bool],
+        budget: usize,
+        target: Target,
+    ) -> Vec<VertexId> {
+        let (pos, tree, spacing) = (self.pos, self.tree, self.spacing);
+        let mut seen = vec![false; pos.len()];
+        let mut out = Vec::new();
+        for &(_, h) in long {
+            let (u, v) = (mesh.origin(h), mesh.target(h));
+            if blocked[u as usize] || blocked[v as usize] {
+                continue;
+            }
+            let (a, b) = (pos[u as usize], pos[v as usize]);
+            let mid = Point::from((a.coords + b.coords) / 2.0);
+            let mut near = tree.within(&mid, 0.5 * (a - b).norm());
+            if target == Target::Bridge {
+                for (w, p) in [(u, a), (v, b)] {
+                    near.extend(tree.within(&p, BRIDGE_ENDS * spacing[w as usize]));
+                }
+            }
+            near.extend([u, v]);
+            for w in near {
+                if !std::mem::replace(&mut seen[w as usize], true) {
+                    out.push(w);
+                }
+            }
+            if out.len() >= budget {
+                break;
+            }
+        }
+        out
+    }
+
     /// Passes over the long edges of `target`'s kind until none is left unblocked, `MAX_REFUSED`
     /// passes were refused or `MAX_WORK` is spent; returns their count before and after.
     fn repair_kind(
@@ -365,7 +364,7 @@ impl Context<'_> {
         let mut blocked = vec![false; pos.len()];
         let (mut work, mut refused) = (0, 0);
         while work < MAX_WORK * pos.len() && refused < MAX_REFUSED {
-            let targets = region(mesh, pos, tree, spacing, &long, &blocked, budget, target);
+            let targets = self.region(mesh, &long, &blocked, budget, target);
             if targets.is_empty() {
                 break;
             }
