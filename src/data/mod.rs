@@ -13,6 +13,6 @@ mod surface_sampler;
 
 pub use revolution::{dumbbell, revolution};
 pub use sample::{add_noise, clustered_on_sphere, random_on_surface, vertices};
-pub use shapes::{blob, cube, cube_grid, ellipsoid, geodesic_sphere, sphere, tilted_cube};
+pub use shapes::{blob, cube, cube_grid, ellipsoid, geodesic_sphere, sphere, tilt, tilted_cube};
 pub use slices::{slice_levels, slices, Axis};
 pub use surface_sampler::SurfaceSampler;

@@ -47,15 +47,20 @@ pub fn cube(side: f64) -> IndexedMesh {
 /// exactly, as on a scan of a flat wall or a mesh from CAD. The axis-aligned cube's faces are
 /// exactly planar, which exact predicates treat as the easy case.
 pub fn tilted_cube(side: f64) -> IndexedMesh {
-    let turn = nalgebra::Rotation3::from_axis_angle(
-        &nalgebra::Unit::new_normalize(Vector::new(1.0, 2.0, 3.0)),
-        0.7,
-    );
     let mut mesh = cube(side);
     for p in &mut mesh.vertices {
-        *p = turn * *p;
+        *p = tilt(*p);
     }
     mesh
+}
+
+/// The tilted cube's rotation: about (1, 2, 3) by 0.7 rad, so that a plane through the
+/// origin parallel to two axes becomes flat only to rounding.
+pub fn tilt(p: Point) -> Point {
+    nalgebra::Rotation3::from_axis_angle(
+        &nalgebra::Unit::new_normalize(Vector::new(1.0, 2.0, 3.0)),
+        0.7,
+    ) * p
 }
 
 /// The cube of edge `side` centred at the origin with each face a `cells` × `cells` grid of

@@ -24,6 +24,17 @@ struct Node {
 }
 
 impl KdTree {
+    /// Builds the tree over `points`, each known by its index.
+    pub fn over(points: &[Point]) -> Self {
+        KdTree::new(
+            points
+                .iter()
+                .enumerate()
+                .map(|(i, p)| (*p, i as u32))
+                .collect(),
+        )
+    }
+
     /// Builds the tree over `items`.
     pub fn new(items: Vec<(Point, u32)>) -> Self {
         let mut t = KdTree {
@@ -161,12 +172,7 @@ mod tests {
                 )
             })
             .collect();
-        let tree = KdTree::new(
-            pts.iter()
-                .enumerate()
-                .map(|(i, p)| (*p, i as u32))
-                .collect(),
-        );
+        let tree = KdTree::over(&pts);
         for _ in 0..200 {
             let q = Point::new(rng.gen(), rng.gen(), rng.gen());
             let got = tree.nearest(&q, 5);

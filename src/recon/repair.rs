@@ -275,12 +275,7 @@ pub fn repair(
     settings: OptimizeSettings,
     flips: &mut FlipSession,
 ) -> Result<RepairStats, ReconError> {
-    let tree = KdTree::new(
-        pos.iter()
-            .enumerate()
-            .map(|(i, p)| (*p, i as u32))
-            .collect(),
-    );
+    let tree = KdTree::over(pos);
     let spacing = local_spacing(pos, &tree);
     let mut out = RepairStats::default();
     let ctx = Context {
@@ -403,7 +398,7 @@ impl Context<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::data::{blob, random_on_surface};
+    use crate::data::{blob, random_on_surface, tilt};
     use crate::eval::AabbTree;
     use crate::geometry::criteria::test_support::bumpy_mesh;
     use crate::geometry::IndexedMesh;
@@ -472,12 +467,7 @@ mod tests {
     fn bridges_are_long_edges_that_are_the_exception_at_both_ends() {
         let count = |rings: usize, target: Target| {
             let (mesh, pos) = tube(rings);
-            let tree = KdTree::new(
-                pos.iter()
-                    .enumerate()
-                    .map(|(i, p)| (*p, i as u32))
-                    .collect(),
-            );
+            let tree = KdTree::over(&pos);
             let spacing = local_spacing(&pos, &tree);
             long_edges(&mesh, &pos, &tree, &spacing, target).len()
         };
@@ -495,10 +485,6 @@ mod tests {
         // A square (A B C D, with c by the middle of the diagonal A C) over an apex: the
         // diagonal is long and c lies by its middle.
         let pillow = |lift: f64| {
-            let turn = nalgebra::Rotation3::from_axis_angle(
-                &nalgebra::Unit::new_normalize(nalgebra::Vector3::new(1.0, 2.0, 3.0)),
-                0.7,
-            );
             let pos: Vec<Point> = [
                 [0.0, 0.0, 0.0],
                 [1.0, 0.0, 0.0],
@@ -508,7 +494,7 @@ mod tests {
                 [0.5, 0.5, -1.0],
             ]
             .iter()
-            .map(|&[x, y, z]| turn * Point::new(x, y, z))
+            .map(|&[x, y, z]| tilt(Point::new(x, y, z)))
             .collect();
             let faces = [
                 [0, 1, 2],
@@ -521,12 +507,7 @@ mod tests {
                 [0, 3, 5],
             ];
             let mesh = Mesh::from_faces(pos.len(), &faces).unwrap();
-            let tree = KdTree::new(
-                pos.iter()
-                    .enumerate()
-                    .map(|(i, p)| (*p, i as u32))
-                    .collect(),
-            );
+            let tree = KdTree::over(&pos);
             let long = long_edges(&mesh, &pos, &tree, &[0.1; 6], Target::Membrane);
             long.iter().any(|&(_, h)| {
                 let mut ends = [mesh.origin(h), mesh.target(h)];
