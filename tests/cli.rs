@@ -76,9 +76,14 @@ fn assert_reconstructs(input: &Path, distinct: usize, extra: &[&str]) -> serde_j
 fn reconstructs_the_shipped_dumbbell_slices() {
     let input = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/dumbbell-slices.xyz");
     let r = assert_reconstructs(&input, 2172, &[]);
-    // Two starts by default; the kept one has the lower energy and is the one reported.
+    // Four starts by default; the kept one has the lowest energy and is the one reported.
     let starts = r["starts"].as_array().unwrap();
-    assert_eq!(starts.len(), 2, "{r}");
+    assert_eq!(starts.len(), 4, "{r}");
+    let rankings: Vec<&str> = starts
+        .iter()
+        .map(|s| s["ranking"].as_str().unwrap())
+        .collect();
+    assert_eq!(rankings, ["spread", "spread", "distance", "distance"]);
     let kept = &starts[r["kept_start"].as_u64().unwrap() as usize];
     assert_eq!(kept["energy"], r["energy_after"]);
     for s in starts {
@@ -87,6 +92,7 @@ fn reconstructs_the_shipped_dumbbell_slices() {
     let single = assert_reconstructs(&input, 2172, &["--starts", "1", "--no-repair"]);
     assert_eq!(single["starts"].as_array().unwrap().len(), 1);
     assert_eq!(single["starts"][0]["carcase_depth"], 4);
+    assert_eq!(single["starts"][0]["ranking"], "spread");
 }
 
 #[test]

@@ -9,7 +9,7 @@
 //!   memory limit of this process (v2 `memory.max` or v1 `memory.limit_in_bytes`), so a
 //!   Slurm job or container limit is respected; the default budget is 60% of it;
 //! - an input's estimate is [`BASE_BYTES`] + [`BYTES_PER_POINT`] × its estimated point count
-//!   (measured with the default two concurrent starts: reconstruction peaks at about
+//!   (measured with starts running two at a time, as they do: reconstruction peaks at about
 //!   1.8–2.7 KiB per point over a ~15 MiB process on 2k–100k point scans, 1.9 KiB at 1M, plus
 //!   about 20 MiB of flip-search memos per input (1k points peak at 34 MiB), within
 //!   `BASE_BYTES`); the point count comes from the header where the format has one

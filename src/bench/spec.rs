@@ -678,11 +678,11 @@ fn parse_recon(keys: &mut Keys) -> Result<ReconOptions, SpecError> {
     }
     match keys.uint("starts")? {
         None => {}
-        Some(n @ 1..=2) => o.starts = n as usize,
+        Some(n @ 1..=4) => o.starts = n as usize,
         Some(n) => {
             return err(
                 &keys.key("starts"),
-                format!("starts must be 1 or 2, found {n}"),
+                format!("starts must be 1 to 4, found {n}"),
             )
         }
     }
@@ -843,8 +843,8 @@ mod tests {
                 "method[0].batch: expected a positive integer",
             ),
             (
-                format!("{D}[[method]]\nkind = \"carcase\"\nstarts = 3\n"),
-                "method[0].starts: starts must be 1 or 2",
+                format!("{D}[[method]]\nkind = \"carcase\"\nstarts = 5\n"),
+                "method[0].starts: starts must be 1 to 4",
             ),
             (
                 format!("{D}[[method]]\nkind = \"hull\"\ncriterion = \"mean\"\n"),

@@ -38,10 +38,11 @@ pub struct ReconOptArgs {
     /// than the local spacing): the thesis' plain method.
     #[arg(long)]
     pub no_repair: bool,
-    /// Independent reconstructions, run concurrently, the one of lowest energy kept: 1 is
-    /// the thesis' single run; 2 adds one whose carcase batches are optimised at most 2
-    /// flips deep (a different path, often a much better result; about 1.6× the CPU time).
-    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(1..=2))]
+    /// Independent reconstructions, run two at a time, the one of lowest energy kept: 1 is
+    /// the thesis' single run; then one whose carcase batches are optimised at most 2 flips
+    /// deep, then both with the other --ranking (different paths, often a much better
+    /// result; 4 take about twice the time of 2, 2 about 1.2 times that of 1).
+    #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u8).range(1..=4))]
     pub starts: u8,
 }
 

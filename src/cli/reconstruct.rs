@@ -183,9 +183,12 @@ pub fn run(args: &ReconstructArgs) -> Result<()> {
             let all: Vec<String> = r
                 .starts
                 .iter()
-                .map(|s| match &s.error {
-                    None => format!("{:.6} (carcase depth {})", s.energy, s.carcase_depth),
-                    Some(e) => format!("failed (carcase depth {}): {e}", s.carcase_depth),
+                .map(|s| {
+                    let plan = format!("carcase depth {}, {:?}", s.carcase_depth, s.ranking);
+                    match &s.error {
+                        None => format!("{:.6} ({})", s.energy, plan.to_lowercase()),
+                        Some(e) => format!("failed ({}): {e}", plan.to_lowercase()),
+                    }
                 })
                 .collect();
             println!(

@@ -13,6 +13,7 @@ mod pipeline;
 pub mod progress;
 pub mod reorder;
 mod repair;
+pub mod starts;
 pub mod tetrahedron;
 pub mod visibility;
 

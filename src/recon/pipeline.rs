@@ -14,9 +14,10 @@ use super::completion::complete;
 use super::merge::merge_points;
 use super::optimize::{optimize, FlipSession, FlipStats, OptimizeSettings, Optimizer};
 use super::oracle::ContactOracle;
-use super::progress::{Progress, Silent};
+use super::progress::Progress;
 use super::reorder::{coarse_levels, insertion_order, Order};
 use super::repair::{repair, RepairStats};
+use super::starts::{plans, run_all, StartPlan, MAX_STARTS};
 use super::tetrahedron::initial_tetrahedron;
 pub use super::visibility::Ranking;
 use super::ReconError;
@@ -53,13 +54,10 @@ pub struct ReconOptions {
     /// (not in the thesis; `false` is its plain variant).
     pub repair: bool,
     /// Independent reconstructions, the one of lowest energy kept: 1 is the thesis' single
-    /// run; 2 adds one whose carcase batches are optimised at most `SECOND_START_DEPTH`
-    /// flips deep (only with MEFA deeper than that, else it would repeat the first).
+    /// run; up to 4 ([`super::starts::plans`]: the carcase optimised shallower, the other
+    /// site ranking, both).
     pub starts: usize,
 }
-
-/// The MEFA depth after each carcase batch in the second start.
-pub const SECOND_START_DEPTH: usize = 2;
 
 impl Default for ReconOptions {
     fn default() -> Self {
@@ -73,7 +71,7 @@ impl Default for ReconOptions {
             merge_tol: 1e-9,
             ranking: Ranking::Spread,
             repair: true,
-            starts: 2,
+            starts: MAX_STARTS,
         }
     }
 }
@@ -131,6 +129,8 @@ pub struct ReconReport {
 pub struct StartReport {
     /// MEFA depth of the optimisation after each carcase batch.
     pub carcase_depth: usize,
+    /// How it ranked visible faces of one kind.
+    pub ranking: Ranking,
     /// Its final energy (NaN when it failed).
     pub energy: f64,
     /// Its wall time in seconds (starts run concurrently).
@@ -165,10 +165,8 @@ fn stage<T>(
 
 /// Reconstructs a closed genus-0 embedded mesh through all distinct `points`.
 ///
-/// With `opts.starts == 2` it builds twice, concurrently, and keeps the lower energy: where a
-/// membrane forms depends on the insertion path, and on every input measured the path of
-/// lower energy was also the one closer to the true surface (README, "Two starts"). A start
-/// that fails while the other succeeds is reported, not fatal.
+/// With `opts.starts > 1` it builds once per start plan ([`super::starts`]) and keeps the
+/// lowest energy. A start that fails while another succeeds is reported, not fatal.
 pub fn reconstruct(
     points: &[Point],
     opts: &ReconOptions,
@@ -200,29 +198,16 @@ pub fn reconstruct(
             total: points.len(),
         });
     }
-    // The second start differs only where MEFA searches deeper than it does.
-    let differs = opts.optimizer == Optimizer::Mefa && opts.mefa_depth > SECOND_START_DEPTH;
-    let mut depths = vec![opts.mefa_depth];
-    if opts.starts >= 2 && differs {
-        depths.push(SECOND_START_DEPTH);
-    }
-    let run = |i: usize, progress: &dyn Progress| {
-        let t = Instant::now();
-        let r = build(&pos, opts, depths[i], progress);
-        (r, t.elapsed().as_secs_f64())
-    };
-    let results = if depths.len() == 1 {
-        vec![run(0, progress)]
-    } else {
-        // Concurrently: much of one start is sequential, and the second shows no progress.
-        let (a, b) = rayon::join(|| run(0, progress), || run(1, &Silent));
-        vec![a, b]
-    };
+    let plans = plans(opts);
+    let results = run_all(&plans, progress, |plan, progress| {
+        build(&pos, opts, plan, progress)
+    });
     let mut best: Option<(usize, Mesh, ReconReport)> = None;
     let mut first_error = None;
     for (i, (result, seconds)) in results.into_iter().enumerate() {
         let mut start = StartReport {
-            carcase_depth: depths[i],
+            carcase_depth: plans[i].carcase_depth,
+            ranking: plans[i].ranking,
             energy: f64::NAN,
             seconds,
             error: None,
@@ -273,12 +258,12 @@ pub fn reconstruct(
     Ok(Reconstruction { mesh: out, report })
 }
 
-/// One start: tetrahedron → carcase (optimised `carcase_depth` deep) → completion → final
+/// One start: tetrahedron → carcase (optimised as deep as `plan` says) → completion → final
 /// optimisation → repair, on the merged points `pos`.
 fn build(
     pos: &[Point],
     opts: &ReconOptions,
-    carcase_depth: usize,
+    plan: StartPlan,
     progress: &dyn Progress,
 ) -> Result<(Mesh, ReconReport), ReconError> {
     let mut report = ReconReport::default();
@@ -287,7 +272,7 @@ fn build(
         optimizer: opts.optimizer,
         depth: opts.mefa_depth,
     };
-    let ranking = opts.ranking;
+    let ranking = plan.ranking;
     let order = stage(&mut report, "reorder", || {
         Ok((insertion_order(pos, opts.order, opts.seed), 0, 0))
     })?;
@@ -316,7 +301,7 @@ fn build(
             &rest,
             batch,
             OptimizeSettings {
-                depth: carcase_depth,
+                depth: plan.carcase_depth,
                 ..settings
             },
             ranking,
@@ -500,18 +485,23 @@ mod tests {
     fn the_start_of_lowest_energy_is_kept_and_the_first_is_the_single_run() {
         let truth = crate::data::blob(3);
         let pts = crate::data::random_on_surface(&truth, 600, 3);
-        let two = reconstruct(&pts, &ReconOptions::default(), &Silent).unwrap();
+        let all = reconstruct(&pts, &ReconOptions::default(), &Silent).unwrap();
         let single = ReconOptions {
             starts: 1,
             ..ReconOptions::default()
         };
         let one = reconstruct(&pts, &single, &Silent).unwrap();
-        let r = &two.report;
-        assert_eq!(r.starts.len(), 2);
-        assert_eq!(
-            r.starts.iter().map(|s| s.carcase_depth).collect::<Vec<_>>(),
-            [4, SECOND_START_DEPTH]
-        );
+        let r = &all.report;
+        let run: Vec<StartPlan> = r
+            .starts
+            .iter()
+            .map(|s| StartPlan {
+                carcase_depth: s.carcase_depth,
+                ranking: s.ranking,
+            })
+            .collect();
+        assert_eq!(run, plans(&ReconOptions::default()));
+        assert_eq!(run.len(), MAX_STARTS);
         let lowest = r
             .starts
             .iter()
@@ -523,7 +513,7 @@ mod tests {
         assert_eq!(one.report.starts.len(), 1);
         assert_eq!(one.report.energy_after, r.starts[0].energy);
         if r.kept_start == 0 {
-            assert_eq!(one.mesh.faces, two.mesh.faces);
+            assert_eq!(one.mesh.faces, all.mesh.faces);
         }
     }
 

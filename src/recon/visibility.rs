@@ -42,12 +42,13 @@ pub struct Placement {
 }
 
 /// How sites of one kind are ranked.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Ranking {
     /// By the distance from the point to the face.
     Distance,
     /// By the summed distance to the face's vertices (the thesis, §8.2.3; default).
+    #[default]
     Spread,
 }
 
