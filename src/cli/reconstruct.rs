@@ -170,11 +170,13 @@ pub fn run(args: &ReconstructArgs) -> Result<()> {
         );
         if opts.repair {
             println!(
-                "repair              {} membrane and {} bridge edges before, {} and {} after ({} points re-inserted in {} passes)",
+                "repair              {} membrane, {} bridge and {} stray-point edges before, {}, {} and {} after ({} points re-inserted in {} passes)",
                 r.repair.long_edges_before,
                 r.repair.bridges_before,
+                r.repair.strays_before,
                 r.repair.long_edges_after,
                 r.repair.bridges_after,
+                r.repair.strays_after,
                 r.repair.reinserted,
                 r.repair.passes
             );

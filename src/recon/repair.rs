@@ -1,16 +1,17 @@
 //! Repair (beyond the thesis; open problem 8.3.1): take out the points around edges far longer
 //! than the sampling there, and insert them again.
 //!
-//! Insertion plus flips leaves two kinds of long edges no flip sequence the optimiser can see
-//! undoes. *Membranes*: a few long triangles spanning a concavity whose points went in
+//! Insertion plus flips leaves three kinds of long edges no flip sequence the optimiser can
+//! see undoes. *Membranes*: a few long triangles spanning a concavity whose points went in
 //! elsewhere, over a sheet of the true surface that blocks every flip to the short diagonals
 //! (bunny ears: edges 12× the local spacing, Hausdorff 90 ‰). *Bridges*: triangles from one
 //! sheet of the surface to a nearby other one, across the empty gap between them, where the
-//! surface should fold round instead. Emptying the region undoes both: every vertex near a
-//! long edge (within half its length of its middle; about a bridge's ends too) is flipped
-//! down to degree 3 and removed (each step exact-checked like any flip), then the removed
-//! points go back coarse to fine into the faces nearest them, and the region is optimised
-//! again.
+//! surface should fold round instead. *Stray points*: a point joined to none of its nearest
+//! points, by long edges to a face far away. Emptying the region undoes all three: every
+//! vertex near a long edge (within half its length of its middle; about a bridge's ends too;
+//! a stray point alone) is flipped down to degree 3 and removed (each step exact-checked like
+//! any flip), then the removed points go back coarse to fine into the faces nearest them,
+//! and the region is optimised again.
 //!
 //! A pass is kept only if it shortens the long edges without raising the criterion's energy;
 //! otherwise the mesh is restored, so repair never makes a result worse by either measure and
@@ -76,6 +77,10 @@ pub struct RepairStats {
     pub bridges_before: u64,
     /// Bridges after.
     pub bridges_after: u64,
+    /// Long edges at stray points before repair.
+    pub strays_before: u64,
+    /// Long edges at stray points after.
+    pub strays_after: u64,
 }
 
 /// Distance from each point to its 8th nearest other point.
@@ -106,6 +111,21 @@ enum Target {
     /// the two sides of a fold, the whole Hausdorff distance, 19.9 ‰). Across a slice gap
     /// or an end cap, edges that long are the rule at their endpoints, not the exception.
     Bridge,
+    /// Long edges at a stray point: one connected to none of its `SPACING_NEIGHBOUR` nearest
+    /// points. It went in early, into a face far away, before its neighbours were in, and
+    /// stayed: on a triceratops cut by 40 z-planes one point at a foot was the apex of three
+    /// triangles 1.9 units long (7 local spacings) down to the other foot, which made the
+    /// whole Hausdorff distance (44 ‰). Its pass takes out that point alone and puts it
+    /// back, now beside its neighbours (29 ‰).
+    Stray,
+}
+
+/// Whether none of `v`'s mesh neighbours is among its `SPACING_NEIGHBOUR` nearest points.
+fn is_stray(mesh: &Mesh, pos: &[Point], tree: &KdTree, v: VertexId) -> bool {
+    let near = tree.nearest(&pos[v as usize], SPACING_NEIGHBOUR + 1);
+    !mesh
+        .outgoing(v)
+        .any(|h| near.iter().any(|&(_, w)| w == mesh.target(h)))
 }
 
 /// The long edges of `target`'s kind as (excess length, half-edge), longest excess first:
@@ -149,6 +169,7 @@ fn long_edges(
                     .any(|(p, n)| (w - p).dot(n).abs() > FLAT * len)
             });
             let hit = match target {
+                Target::Stray => is_stray(mesh, pos, tree, a) || is_stray(mesh, pos, tree, b),
                 Target::Membrane => beneath,
                 Target::Bridge => {
                     near.is_empty()
@@ -183,15 +204,20 @@ fn total_excess(edges: &[(f64, HalfEdgeId)]) -> f64 {
 /// it; false, with only legal flips done, when it cannot be.
 fn take_out(mesh: &mut Mesh, pos: &[Point], oracle: &mut ContactOracle, v: VertexId) -> bool {
     while mesh.degree(v) > 3 {
-        let best = mesh
+        // The exact legality test dominates: run it shortest first and stop at the first
+        // legal flip (a stable sort, so ties go as they would among all legal flips).
+        let mut spokes: Vec<(f64, HalfEdgeId)> = mesh
             .outgoing(v)
-            .filter(|&h| flip_is_legal(mesh, pos, oracle, h))
             .map(|h| {
                 let (c, d) = (mesh.opposite(h), mesh.opposite(mesh.twin(h)));
                 ((pos[c as usize] - pos[d as usize]).norm_squared(), h)
             })
-            .min_by(|x, y| x.0.total_cmp(&y.0));
-        let Some((_, h)) = best else {
+            .collect();
+        spokes.sort_by(|x, y| x.0.total_cmp(&y.0));
+        let Some(&(_, h)) = spokes
+            .iter()
+            .find(|&&(_, h)| flip_is_legal(mesh, pos, oracle, h))
+        else {
             return false;
         };
         mesh.flip(h).expect("checked by flip_is_legal");
@@ -288,6 +314,10 @@ pub fn repair(
     (out.long_edges_before, out.long_edges_after) = membranes;
     let bridges = ctx.repair_kind(mesh, oracle, flips, Target::Bridge, &mut out)?;
     (out.bridges_before, out.bridges_after) = bridges;
+    // Last: the stray points' passes are small and only lower the energy, and run first
+    // they changed the path of the membrane passes (camel's 40 z-slices: 30 → 151 ‰).
+    let strays = ctx.repair_kind(mesh, oracle, flips, Target::Stray, &mut out)?;
+    (out.strays_before, out.strays_after) = strays;
     Ok(out)
 }
 
@@ -321,13 +351,21 @@ impl Context<'_> {
             }
             let (a, b) = (pos[u as usize], pos[v as usize]);
             let mid = Point::from((a.coords + b.coords) / 2.0);
-            let mut near = tree.within(&mid, 0.5 * (a - b).norm());
+            let mut near = match target {
+                // A stray point alone: its neighbours are where it belongs.
+                Target::Stray => Vec::new(),
+                _ => tree.within(&mid, 0.5 * (a - b).norm()),
+            };
             if target == Target::Bridge {
                 for (w, p) in [(u, a), (v, b)] {
                     near.extend(tree.within(&p, BRIDGE_ENDS * spacing[w as usize]));
                 }
             }
-            near.extend([u, v]);
+            near.extend(
+                [u, v]
+                    .into_iter()
+                    .filter(|&w| target != Target::Stray || is_stray(mesh, pos, tree, w)),
+            );
             for w in near {
                 if !std::mem::replace(&mut seen[w as usize], true) {
                     out.push(w);
@@ -478,6 +516,54 @@ mod tests {
         assert_eq!(count(3, Target::Bridge), 0);
         // Nothing lies near any band edge's middle: no membranes either way.
         assert_eq!(count(2, Target::Membrane) + count(3, Target::Membrane), 0);
+    }
+
+    #[test]
+    fn a_point_joined_only_to_a_far_face_is_stray() {
+        // A three-ring tube, and a point p just off the middle ring, put into a face of the
+        // bottom cap: its three edges reach 6 units down, its nearest points are on the ring.
+        let (tube, mut pos) = tube(3);
+        let p = pos.len() as u32;
+        pos.push(Point::new(1.1, 0.0, 6.2));
+        let (bottom, r0, r1) = (36, 0, 1);
+        let mut faces = tube.faces();
+        let cap = faces
+            .iter()
+            .position(|f| *f == [bottom, r1, r0])
+            .expect("a cap face");
+        faces.swap_remove(cap);
+        faces.extend([[bottom, r1, p], [r1, r0, p], [r0, bottom, p]]);
+        let mesh = Mesh::from_faces(pos.len(), &faces).unwrap();
+        let tree = KdTree::over(&pos);
+        let spacing = local_spacing(&pos, &tree);
+        let stray: Vec<u32> = (0..pos.len() as u32)
+            .filter(|&v| is_stray(&mesh, &pos, &tree, v))
+            .collect();
+        assert_eq!(stray, [p]);
+        let mut ends: Vec<[u32; 2]> = long_edges(&mesh, &pos, &tree, &spacing, Target::Stray)
+            .iter()
+            .map(|&(_, h)| {
+                let mut e = [mesh.origin(h), mesh.target(h)];
+                e.sort_unstable();
+                e
+            })
+            .collect();
+        ends.sort_unstable();
+        assert_eq!(ends, [[r0, p], [r1, p], [bottom, p]]);
+        // The pass takes out the stray point alone.
+        let ctx = Context {
+            pos: &pos,
+            tree: &tree,
+            spacing: &spacing,
+            settings: OptimizeSettings {
+                criterion: &crate::geometry::criteria::MeanCurvature,
+                optimizer: crate::recon::Optimizer::Mefa,
+                depth: 4,
+            },
+        };
+        let long = long_edges(&mesh, &pos, &tree, &spacing, Target::Stray);
+        let none = vec![false; pos.len()];
+        assert_eq!(ctx.region(&mesh, &long, &none, 64, Target::Stray), [p]);
     }
 
     #[test]
