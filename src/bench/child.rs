@@ -66,12 +66,16 @@ pub fn run_limited(mut cmd: Command, log: &Path, timeout: f64) -> Outcome {
         if let Some(m) = resident_peak(child.id()) {
             peak = Some(peak.map_or(m, |p: u64| p.max(m)));
         }
-        match child.try_wait() {
-            Ok(Some(status)) => break Some(status),
-            Ok(None) => {}
+        let exited = child.try_wait();
+        // A run not seen to end within its limit is a timeout, also when it ended between two
+        // polls after the limit (a 1 ms limit on a loaded machine).
+        let late = start.elapsed() >= limit;
+        match exited {
+            Ok(Some(status)) if !late => break Some(status),
+            Ok(None) | Ok(Some(_)) => {}
             Err(_) => break None,
         }
-        if start.elapsed() >= limit {
+        if late {
             let _ = child.kill();
             let _ = child.wait();
             return Outcome {
