@@ -181,7 +181,7 @@ fn bad_input_is_a_clear_error_and_writes_nothing() {
         "-o",
         out.to_str().unwrap(),
         "--starts",
-        "3",
+        "5",
     ]);
     assert!(err.contains("--starts"), "{err}");
     assert_eq!(

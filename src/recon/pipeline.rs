@@ -133,7 +133,7 @@ pub struct StartReport {
     pub ranking: Ranking,
     /// Its final energy (NaN when it failed).
     pub energy: f64,
-    /// Its wall time in seconds (starts run concurrently).
+    /// Its wall time in seconds (starts run two at a time).
     pub seconds: f64,
     /// Why it failed, when it did and another start succeeded.
     pub error: Option<String>,
@@ -199,12 +199,11 @@ pub fn reconstruct(
         });
     }
     let plans = plans(opts);
-    let results = run_all(&plans, progress, |plan, progress| {
-        build(&pos, opts, plan, progress)
-    });
     let mut best: Option<(usize, Mesh, ReconReport)> = None;
     let mut first_error = None;
-    for (i, (result, seconds)) in results.into_iter().enumerate() {
+    let build_one = |plan, progress: &dyn Progress| build(&pos, opts, plan, progress);
+    // Only the best mesh so far is kept, so memory holds at most three starts' meshes.
+    run_all(&plans, progress, build_one, |i, result, seconds| {
         let mut start = StartReport {
             carcase_depth: plans[i].carcase_depth,
             ranking: plans[i].ranking,
@@ -235,7 +234,7 @@ pub fn reconstruct(
             }
         }
         report.starts.push(start);
-    }
+    });
     let Some((kept, mesh, kept_report)) = best else {
         return Err(first_error.expect("at least one start ran"));
     };

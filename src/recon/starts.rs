@@ -57,30 +57,34 @@ pub fn plans(opts: &ReconOptions) -> Vec<StartPlan> {
 }
 
 /// Runs `build` for every plan, two at a time (much of a start is sequential, and two at a
-/// time bound the memory by two starts' working sets), and returns each result with its
-/// wall time, in plan order. The first start of each pair reports progress.
+/// time bound the memory by two starts' working sets), and hands each result with its wall
+/// time and plan index to `done`, in plan order, as soon as its pair has finished. The first
+/// start of each pair reports progress.
 pub fn run_all<T: Send>(
     plans: &[StartPlan],
     progress: &dyn Progress,
     build: impl Fn(StartPlan, &dyn Progress) -> T + Sync,
-) -> Vec<(T, f64)> {
+    mut done: impl FnMut(usize, T, f64),
+) {
     let timed = |plan: StartPlan, progress: &dyn Progress| {
         let t = Instant::now();
         let r = build(plan, progress);
         (r, t.elapsed().as_secs_f64())
     };
-    let mut out = Vec::with_capacity(plans.len());
-    for pair in plans.chunks(2) {
-        match *pair {
+    for (k, pair) in plans.chunks(2).enumerate() {
+        let (first, second) = match *pair {
             [a, b] => {
                 let (x, y) = rayon::join(|| timed(a, progress), || timed(b, &Silent));
-                out.extend([x, y]);
+                (x, Some(y))
             }
-            [a] => out.push(timed(a, progress)),
+            [a] => (timed(a, progress), None),
             _ => unreachable!("chunks of two"),
+        };
+        done(2 * k, first.0, first.1);
+        if let Some((r, seconds)) = second {
+            done(2 * k + 1, r, seconds);
         }
     }
-    out
 }
 
 #[cfg(test)]
@@ -143,13 +147,19 @@ mod tests {
             starts: 3,
             ..ReconOptions::default()
         });
-        let done = std::sync::Mutex::new(Vec::new());
-        let out = run_all(&all, &Silent, |p, _| {
-            done.lock().unwrap().push(p);
-            p
-        });
-        let got: Vec<StartPlan> = out.iter().map(|r| r.0).collect();
-        assert_eq!(got, all);
-        assert_eq!(done.into_inner().unwrap().len(), 3);
+        let built = std::sync::Mutex::new(Vec::new());
+        let mut got = Vec::new();
+        run_all(
+            &all,
+            &Silent,
+            |p, _| {
+                built.lock().unwrap().push(p);
+                p
+            },
+            |i, p, _| got.push((i, p)),
+        );
+        let want: Vec<(usize, StartPlan)> = all.iter().copied().enumerate().collect();
+        assert_eq!(got, want);
+        assert_eq!(built.into_inner().unwrap().len(), 3);
     }
 }
