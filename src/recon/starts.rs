@@ -4,8 +4,8 @@
 //! change nothing but the path move single results by large factors in both directions:
 //! how deep MEFA searches after each carcase batch, and how a point ranks the visible faces
 //! of one kind (summed distance to the corners, or distance to the face). The criterion's
-//! energy tells the good path from the bad without the true surface (README, "Starts"), so
-//! the starts are these choices' combinations, the user's own first.
+//! energy tells the good path from the bad without the true surface (README, "Four
+//! starts"), so the starts are these choices' combinations, the user's own first.
 
 use std::time::Instant;
 
@@ -21,7 +21,7 @@ pub const SHALLOW_CARCASE_DEPTH: usize = 2;
 pub const MAX_STARTS: usize = 4;
 
 /// What one start chooses; everything else is the user's options.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct StartPlan {
     /// MEFA depth of the optimisation after each carcase batch.
     pub carcase_depth: usize,
