@@ -10,9 +10,9 @@
 //!   Slurm job or container limit is respected; the default budget is 60% of it;
 //! - an input's estimate is [`BASE_BYTES`] + [`BYTES_PER_POINT`] × its estimated point count
 //!   (measured with starts running two at a time, as they do: reconstruction peaks at about
-//!   1.8–2.7 KiB per point over a ~15 MiB process on 2k–100k point scans, 1.9 KiB at 1M, plus
-//!   about 20 MiB of flip-search memos per input (1k points peak at 34 MiB), within
-//!   `BASE_BYTES`); the point count comes from the header where the format has one
+//!   1.8–2.9 KiB per point over a ~15 MiB process on 2k–100k point scans, 1.9 KiB at 1M, plus
+//!   about 20 MiB of flip-search memos per input, within `BASE_BYTES`; with four starts 1k
+//!   points peak at 37 MiB, the 2,172-point dumb-bell at 40 MiB, 100k points at 276 MiB); the point count comes from the header where the format has one
 //!   (PLY `element vertex`, OFF counts, binary STL triangle count), otherwise from the file
 //!   size and the share of point lines in its first 64 KiB, summed over a stack's slices.
 //!   Estimates never fail: an unreadable input (which will fail anyway) costs `BASE_BYTES`;
@@ -26,7 +26,7 @@ use super::discover::{Input, InputKind};
 use crate::io::Format;
 
 /// Fixed memory reserved for any input (bytes).
-pub const BASE_BYTES: u64 = 32 << 20;
+pub const BASE_BYTES: u64 = 48 << 20;
 /// Memory reserved per estimated input point (bytes).
 pub const BYTES_PER_POINT: u64 = 3072;
 /// Share of the system memory used when no budget is given.
