@@ -149,30 +149,34 @@ fn long_edges(
             if excess <= 0.0 {
                 return None;
             }
-            let mid = Point::from((pa.coords + pb.coords) / 2.0);
-            let r2 = (CROWDED * len / 2.0).powi(2);
-            let planes = [h, mesh.twin(h)].map(|g| {
-                let [p, q, r] = mesh.face(mesh.face_of(g)).map(|v| pos[v as usize]);
-                (p, (q - p).cross(&(r - p)).normalize())
-            });
-            let near: Vec<Point> = tree
-                .nearest(&mid, 3)
-                .iter()
-                .filter(|&&(d2, v)| v != a && v != b && d2 < r2)
-                .map(|&(_, v)| pos[v as usize])
-                .collect();
-            // A point in the planes of both faces at the edge is on a region flat to
-            // rounding, where every triangulation is as close to the points: no target.
-            let beneath = near.iter().any(|w| {
-                planes
+            // The input points near the edge's middle (its endpoints aside).
+            let crowding = || -> Vec<Point> {
+                let mid = Point::from((pa.coords + pb.coords) / 2.0);
+                let r2 = (CROWDED * len / 2.0).powi(2);
+                tree.nearest(&mid, 3)
                     .iter()
-                    .any(|(p, n)| (w - p).dot(n).abs() > FLAT * len)
-            });
+                    .filter(|&&(d2, v)| v != a && v != b && d2 < r2)
+                    .map(|&(_, v)| pos[v as usize])
+                    .collect()
+            };
             let hit = match target {
                 Target::Stray => is_stray(mesh, pos, tree, a) || is_stray(mesh, pos, tree, b),
-                Target::Membrane => beneath,
+                Target::Membrane => {
+                    let planes = [h, mesh.twin(h)].map(|g| {
+                        let [p, q, r] = mesh.face(mesh.face_of(g)).map(|v| pos[v as usize]);
+                        (p, (q - p).cross(&(r - p)).normalize())
+                    });
+                    // A point in the planes of both faces at the edge is on a region flat to
+                    // rounding, where every triangulation is as close to the points: no
+                    // target.
+                    crowding().iter().any(|w| {
+                        planes
+                            .iter()
+                            .any(|(p, n)| (w - p).dot(n).abs() > FLAT * len)
+                    })
+                }
                 Target::Bridge => {
-                    near.is_empty()
+                    crowding().is_empty()
                         && [a, b]
                             .into_iter()
                             .all(|v| len > LONG * median_edge(mesh, pos, v))
@@ -350,22 +354,28 @@ impl Context<'_> {
                 continue;
             }
             let (a, b) = (pos[u as usize], pos[v as usize]);
-            let mid = Point::from((a.coords + b.coords) / 2.0);
-            let mut near = match target {
-                // A stray point alone: its neighbours are where it belongs.
-                Target::Stray => Vec::new(),
-                _ => tree.within(&mid, 0.5 * (a - b).norm()),
+            let about_middle = || {
+                let mid = Point::from((a.coords + b.coords) / 2.0);
+                tree.within(&mid, 0.5 * (a - b).norm())
             };
-            if target == Target::Bridge {
-                for (w, p) in [(u, a), (v, b)] {
-                    near.extend(tree.within(&p, BRIDGE_ENDS * spacing[w as usize]));
+            let near: Vec<VertexId> = match target {
+                Target::Membrane => about_middle().into_iter().chain([u, v]).collect(),
+                Target::Bridge => {
+                    let ends = [(u, a), (v, b)]
+                        .into_iter()
+                        .flat_map(|(w, p)| tree.within(&p, BRIDGE_ENDS * spacing[w as usize]));
+                    about_middle()
+                        .into_iter()
+                        .chain(ends)
+                        .chain([u, v])
+                        .collect()
                 }
-            }
-            near.extend(
-                [u, v]
+                // A stray point alone: its neighbours are where it belongs.
+                Target::Stray => [u, v]
                     .into_iter()
-                    .filter(|&w| target != Target::Stray || is_stray(mesh, pos, tree, w)),
-            );
+                    .filter(|&w| is_stray(mesh, pos, tree, w))
+                    .collect(),
+            };
             for w in near {
                 if !std::mem::replace(&mut seen[w as usize], true) {
                     out.push(w);
