@@ -86,30 +86,45 @@ impl ContactOracle {
     /// Whether triangle `tri` (vertex ids into `pos`) meets no face of the mesh except by
     /// shared vertices/edges, disregarding the faces in `ignore` (those being replaced).
     pub fn is_free(&self, pos: &[Point], tri: [u32; 3], ignore: &[FaceId]) -> bool {
-        self.is_free_in_snapshot(pos, tri, ignore) && self.is_free_in_overlay(pos, tri, ignore)
+        self.blocker(pos, tri, ignore).is_none()
+    }
+
+    /// A face that `tri` meets other than by shared vertices/edges (`ignore` aside), if any.
+    pub fn blocker(&self, pos: &[Point], tri: [u32; 3], ignore: &[FaceId]) -> Option<Blocker> {
+        self.snapshot_blocker(pos, tri, ignore)
+            .or_else(|| self.overlay_blocker(pos, tri, ignore))
     }
 
     /// `is_free`, looking only at faces unchanged since the last refresh.
     pub fn is_free_in_snapshot(&self, pos: &[Point], tri: [u32; 3], ignore: &[FaceId]) -> bool {
-        let t = Triangle::from_ids(pos, tri);
-        let (lo, hi) = t.bounding_box();
-        let mut cands = Vec::new();
-        self.snapshot.box_candidates(&lo, &hi, &mut cands);
-        let others: Vec<Triangle> = cands
-            .into_iter()
-            .filter(|&f| !self.changed[f as usize] && !ignore.contains(&f))
-            .map(|f| self.snapshot.triangle(f))
-            .collect();
-        first_improper_contact(&t, &others).is_none()
+        self.snapshot_blocker(pos, tri, ignore).is_none()
     }
 
     /// `is_free`, looking only at faces changed since the last refresh.
     pub fn is_free_in_overlay(&self, pos: &[Point], tri: [u32; 3], ignore: &[FaceId]) -> bool {
+        self.overlay_blocker(pos, tri, ignore).is_none()
+    }
+
+    fn snapshot_blocker(&self, pos: &[Point], tri: [u32; 3], ignore: &[FaceId]) -> Option<Blocker> {
         let t = Triangle::from_ids(pos, tri);
-        let others = self.overlay.candidates(&t, ignore);
-        first_improper_contact(&t, &others).is_none()
+        let (lo, hi) = t.bounding_box();
+        let mut cands = Vec::new();
+        self.snapshot.box_candidates(&lo, &hi, &mut cands);
+        cands.retain(|&f| !self.changed[f as usize] && !ignore.contains(&f));
+        let others: Vec<Triangle> = cands.iter().map(|&f| self.snapshot.triangle(f)).collect();
+        first_improper_contact(&t, &others).map(|i| (cands[i], others[i]))
+    }
+
+    fn overlay_blocker(&self, pos: &[Point], tri: [u32; 3], ignore: &[FaceId]) -> Option<Blocker> {
+        let t = Triangle::from_ids(pos, tri);
+        let (ids, others): (Vec<FaceId>, Vec<Triangle>) =
+            self.overlay.candidates(&t, ignore).into_iter().unzip();
+        first_improper_contact(&t, &others).map(|i| (ids[i], others[i]))
     }
 }
+
+/// A face of the current mesh, by id and corners, that a new triangle would meet improperly.
+pub type Blocker = (FaceId, Triangle);
 
 /// Whether `CARCASE_PARANOID` is set (extra from-scratch checks, for hunting bugs).
 pub fn paranoid() -> bool {

@@ -135,8 +135,9 @@ impl Overlay {
         });
     }
 
-    /// The changed faces whose boxes overlap that of `t`, except those in `ignore`.
-    pub(super) fn candidates(&self, t: &Triangle, ignore: &[FaceId]) -> Vec<Triangle> {
+    /// The changed faces (id, corners) whose boxes overlap that of `t`, except those in
+    /// `ignore`.
+    pub(super) fn candidates(&self, t: &Triangle, ignore: &[FaceId]) -> Vec<(FaceId, Triangle)> {
         let (lo, hi) = t.bounding_box();
         let keep = |e: &Entry| e.overlaps(&lo, &hi) && !ignore.contains(&e.id);
         let Some(r) = self.range(&lo, &hi) else {
@@ -144,7 +145,7 @@ impl Overlay {
                 .entries
                 .iter()
                 .filter(|e| keep(e))
-                .map(|e| e.tri)
+                .map(|e| (e.id, e.tri))
                 .collect();
         };
         let mut ids: Vec<FaceId> = Vec::new();
@@ -159,7 +160,7 @@ impl Overlay {
         ids.into_iter()
             .filter_map(|f| self.entry(f))
             .filter(|e| keep(e))
-            .map(|e| e.tri)
+            .map(|e| (e.id, e.tri))
             .collect()
     }
 }
@@ -242,7 +243,10 @@ mod tests {
             let mut got: Vec<u32> = grid
                 .candidates(&q, &ignore)
                 .iter()
-                .map(|t| t.ids[0])
+                .map(|&(f, t)| {
+                    assert_eq!(t.ids, live[&f].ids);
+                    f
+                })
                 .collect();
             got.sort_unstable();
             let (lo, hi) = q.bounding_box();
@@ -253,7 +257,7 @@ mod tests {
                     let (a, b) = t.bounding_box();
                     (0..3).all(|k| a[k] <= hi[k] && b[k] >= lo[k])
                 })
-                .map(|(_, t)| t.ids[0])
+                .map(|(&f, _)| f)
                 .collect();
             want.sort_unstable();
             assert_eq!(got, want, "step {step}");

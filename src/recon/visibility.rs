@@ -10,10 +10,10 @@
 
 use crate::eval::closest_point_on_triangle;
 use crate::geometry::Point;
-use crate::kernel::collinear;
+use crate::kernel::{collinear, first_improper_contact, Triangle};
 use crate::mesh::{FaceId, HalfEdgeId, Mesh};
 
-use super::oracle::ContactOracle;
+use super::oracle::{Blocker, ContactOracle};
 
 /// Where a point goes.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -177,10 +177,59 @@ pub fn first_free(
     sites: &[Placement],
     p: u32,
 ) -> Option<Placement> {
+    let mut recent = RecentBlockers::default();
     sites
         .iter()
-        .find(|s| site_is_free(mesh, pos, oracle, s.site, p))
+        .find(|s| recent.site_is_free(mesh, pos, oracle, s.site, p))
         .copied()
+}
+
+/// Faces that blocked the latest sites of one point, most recent first.
+const RECENT_BLOCKERS: usize = 8;
+
+/// The faces that made one point's latest sites not free, tried first on its next site.
+/// Most of a point's sites are blocked by the same few faces: a point on a plane, far from
+/// the mesh, tests dozens of sites and nearly all fail (901 points of a grid with one point
+/// above it: 880k site tests in 40k searches). A test against a remembered face costs one
+/// exact predicate, not an index query and every face it returns. The remembered faces are
+/// faces of the same frozen mesh, so the verdict is exactly the full test's.
+#[derive(Default)]
+struct RecentBlockers(Vec<Blocker>);
+
+impl RecentBlockers {
+    /// [`site_is_free`], remembered blockers first.
+    fn site_is_free(
+        &mut self,
+        mesh: &Mesh,
+        pos: &[Point],
+        oracle: &ContactOracle,
+        site: Site,
+        p: u32,
+    ) -> bool {
+        let (tris, removed) = site_triangles(mesh, site, p);
+        let known: Vec<Triangle> = self
+            .0
+            .iter()
+            .filter(|(f, _)| !removed.contains(f))
+            .map(|&(_, t)| t)
+            .collect();
+        if !known.is_empty()
+            && tris
+                .iter()
+                .any(|&t| first_improper_contact(&Triangle::from_ids(pos, t), &known).is_some())
+        {
+            return false;
+        }
+        for &t in &tris {
+            if let Some(b) = oracle.blocker(pos, t, &removed) {
+                self.0.retain(|k| k.0 != b.0);
+                self.0.insert(0, b);
+                self.0.truncate(RECENT_BLOCKERS);
+                return false;
+            }
+        }
+        true
+    }
 }
 
 /// The best visible placement of `p` among `faces`, by kind then `ranking`. The exact
