@@ -18,7 +18,7 @@ use super::insert::apply_round;
 use super::optimize::{optimize, FlipSession, OptimizeSettings};
 use super::oracle::ContactOracle;
 use super::progress::Progress;
-use super::visibility::{best_among, first_free, ranked_sites, Placement, Ranking};
+use super::visibility::{ranked_sites, Placement, Ranking, SiteSearch};
 use super::ReconError;
 
 /// Vertices whose stars the widened search looks at.
@@ -44,7 +44,8 @@ fn find_site(
     let pp = &pos[p as usize];
     let near = tree.nearest(pp, WIDE_STARS);
     let (d2, v) = *near.first()?;
-    let mut best = best_among(mesh, pos, oracle, mesh.star_faces(v), p, 3, ranking);
+    let mut search = SiteSearch::new(mesh, pos, oracle, p);
+    let mut best = search.best_among(mesh.star_faces(v), 3, ranking);
     if best.is_none_or(|b| b.kind > 1) {
         let mut faces: Vec<u32> = near[1..]
             .iter()
@@ -54,12 +55,12 @@ fn find_site(
         faces.dedup();
         // With a site in hand, only a kind-1 face is worth the exact tests.
         let max_kind = if best.is_some() { 1 } else { 3 };
-        let wide = best_among(mesh, pos, oracle, faces, p, max_kind, ranking);
+        let wide = search.best_among(faces, max_kind, ranking);
         best = better(best, wide, ranking);
     }
     if let Some(b) = best {
         if b.kind > 1 {
-            let closer = squarely_closer(mesh, pos, oracle, p, &b, ranking);
+            let closer = squarely_closer(mesh, pos, oracle, &mut search, p, &b, ranking);
             best = better(best, closer, ranking);
         }
         return best;
@@ -68,7 +69,7 @@ fn find_site(
     let mut r = 2.0 * d2.sqrt().max(f64::MIN_POSITIVE);
     for _ in 0..4 {
         let cands = faces_within(mesh, oracle, pp, r);
-        if let Some(pl) = best_among(mesh, pos, oracle, cands, p, 3, ranking) {
+        if let Some(pl) = search.best_among(cands, 3, ranking) {
             return Some(pl);
         }
         r *= 3.0;
@@ -95,6 +96,7 @@ fn squarely_closer(
     mesh: &Mesh,
     pos: &[Point],
     oracle: &ContactOracle,
+    search: &mut SiteSearch,
     p: u32,
     found: &Placement,
     ranking: Ranking,
@@ -102,7 +104,7 @@ fn squarely_closer(
     let cands = faces_within(mesh, oracle, &pos[p as usize], found.distance);
     let mut sites = ranked_sites(mesh, pos, cands, p, 1, ranking);
     sites.retain(|s| s.distance < found.distance);
-    first_free(mesh, pos, oracle, &sites, p)
+    search.first_free(&sites)
 }
 
 /// The faces of the current mesh whose boxes meet the cube of half-side `r` about `p`.

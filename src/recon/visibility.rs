@@ -169,50 +169,65 @@ pub fn ranked_sites(
     sites
 }
 
-/// The first of `sites` that is free (exact): the best, when they are ranked.
-pub fn first_free(
-    mesh: &Mesh,
-    pos: &[Point],
-    oracle: &ContactOracle,
-    sites: &[Placement],
+/// One point's search for a site on a frozen mesh. It remembers the faces that blocked the
+/// latest sites it tested and tries them first on the next one: most of a point's sites
+/// are blocked by the same few faces (a point on a plane, far from the mesh, tests dozens
+/// of sites and nearly all fail: 901 points of a grid with one point above it made 880k
+/// site tests in 40k searches). A test against a remembered face costs one exact predicate,
+/// not an index query and every face it returns. The remembered faces are faces of the same
+/// frozen mesh, so every verdict is exactly the full test's.
+pub struct SiteSearch<'a> {
+    mesh: &'a Mesh,
+    pos: &'a [Point],
+    oracle: &'a ContactOracle,
     p: u32,
-) -> Option<Placement> {
-    let mut recent = RecentBlockers::default();
-    sites
-        .iter()
-        .find(|s| recent.site_is_free(mesh, pos, oracle, s.site, p))
-        .copied()
+    /// Most recent first.
+    blockers: Vec<Blocker>,
 }
 
-/// Faces that blocked the latest sites of one point, most recent first.
+/// Blocking faces a [`SiteSearch`] remembers.
 const RECENT_BLOCKERS: usize = 8;
 
-/// The faces that made one point's latest sites not free, tried first on its next site.
-/// Most of a point's sites are blocked by the same few faces: a point on a plane, far from
-/// the mesh, tests dozens of sites and nearly all fail (901 points of a grid with one point
-/// above it: 880k site tests in 40k searches). A test against a remembered face costs one
-/// exact predicate, not an index query and every face it returns. The remembered faces are
-/// faces of the same frozen mesh, so the verdict is exactly the full test's.
-#[derive(Default)]
-struct RecentBlockers(Vec<Blocker>);
+impl<'a> SiteSearch<'a> {
+    /// A search for point `p`.
+    pub fn new(mesh: &'a Mesh, pos: &'a [Point], oracle: &'a ContactOracle, p: u32) -> Self {
+        SiteSearch {
+            mesh,
+            pos,
+            oracle,
+            p,
+            blockers: Vec::new(),
+        }
+    }
 
-impl RecentBlockers {
-    /// [`site_is_free`], remembered blockers first.
-    fn site_is_free(
+    /// The best visible placement among `faces`, by kind then `ranking`. The exact tests,
+    /// which dominate (points on a plane make every one exact arithmetic), run best first
+    /// and stop at the first free site.
+    pub fn best_among(
         &mut self,
-        mesh: &Mesh,
-        pos: &[Point],
-        oracle: &ContactOracle,
-        site: Site,
-        p: u32,
-    ) -> bool {
-        let (tris, removed) = site_triangles(mesh, site, p);
+        faces: impl IntoIterator<Item = FaceId>,
+        max_kind: u8,
+        ranking: Ranking,
+    ) -> Option<Placement> {
+        let sites = ranked_sites(self.mesh, self.pos, faces, self.p, max_kind, ranking);
+        self.first_free(&sites)
+    }
+
+    /// The first of `sites` that is free (exact): the best, when they are ranked.
+    pub fn first_free(&mut self, sites: &[Placement]) -> Option<Placement> {
+        sites.iter().find(|s| self.is_free(s.site)).copied()
+    }
+
+    /// [`site_is_free`], remembered blockers first.
+    fn is_free(&mut self, site: Site) -> bool {
+        let (tris, removed) = site_triangles(self.mesh, site, self.p);
         let known: Vec<Triangle> = self
-            .0
+            .blockers
             .iter()
             .filter(|(f, _)| !removed.contains(f))
             .map(|&(_, t)| t)
             .collect();
+        let pos = self.pos;
         if !known.is_empty()
             && tris
                 .iter()
@@ -221,10 +236,10 @@ impl RecentBlockers {
             return false;
         }
         for &t in &tris {
-            if let Some(b) = oracle.blocker(pos, t, &removed) {
-                self.0.retain(|k| k.0 != b.0);
-                self.0.insert(0, b);
-                self.0.truncate(RECENT_BLOCKERS);
+            if let Some(b) = self.oracle.blocker(pos, t, &removed) {
+                self.blockers.retain(|k| k.0 != b.0);
+                self.blockers.insert(0, b);
+                self.blockers.truncate(RECENT_BLOCKERS);
                 return false;
             }
         }
@@ -232,9 +247,7 @@ impl RecentBlockers {
     }
 }
 
-/// The best visible placement of `p` among `faces`, by kind then `ranking`. The exact
-/// tests, which dominate (points on a plane make every one exact arithmetic), run best
-/// first and stop at the first free site.
+/// The best visible placement of `p` among `faces` ([`SiteSearch::best_among`]).
 pub fn best_among(
     mesh: &Mesh,
     pos: &[Point],
@@ -244,8 +257,7 @@ pub fn best_among(
     max_kind: u8,
     ranking: Ranking,
 ) -> Option<Placement> {
-    let sites = ranked_sites(mesh, pos, faces, p, max_kind, ranking);
-    first_free(mesh, pos, oracle, &sites, p)
+    SiteSearch::new(mesh, pos, oracle, p).best_among(faces, max_kind, ranking)
 }
 
 #[cfg(test)]
