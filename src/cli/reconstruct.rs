@@ -170,12 +170,14 @@ pub fn run(args: &ReconstructArgs) -> Result<()> {
         );
         if opts.repair {
             println!(
-                "repair              {} membrane, {} bridge and {} stray-point edges before, {}, {} and {} after ({} points re-inserted in {} passes)",
+                "repair              {} membrane, {} bridge, {} separating-bridge and {} stray-point edges before, {}, {}, {} and {} after ({} points re-inserted in {} passes)",
                 r.repair.long_edges_before,
                 r.repair.bridges_before,
+                r.repair.hanging_before,
                 r.repair.strays_before,
                 r.repair.long_edges_after,
                 r.repair.bridges_after,
+                r.repair.hanging_after,
                 r.repair.strays_after,
                 r.repair.reinserted,
                 r.repair.passes

@@ -9,6 +9,7 @@ pub mod merge;
 pub mod optimize;
 pub mod oracle;
 mod overlay;
+mod pieces;
 mod pipeline;
 pub mod progress;
 pub mod reorder;

@@ -28,6 +28,7 @@ use crate::mesh::{HalfEdgeId, Mesh, VertexId};
 use super::completion::complete;
 use super::optimize::{flip_is_legal, FlipSession, OptimizeSettings};
 use super::oracle::ContactOracle;
+use super::pieces::Pieces;
 use super::reorder::coarse_levels;
 use super::visibility::Ranking;
 use super::{ReconError, Silent};
@@ -77,6 +78,10 @@ pub struct RepairStats {
     pub bridges_before: u64,
     /// Bridges after.
     pub bridges_after: u64,
+    /// Bridges that separate the mesh, with a piece hanging on them, before.
+    pub hanging_before: u64,
+    /// Such bridges after.
+    pub hanging_after: u64,
     /// Long edges at stray points before repair.
     pub strays_before: u64,
     /// Long edges at stray points after.
@@ -118,6 +123,10 @@ enum Target {
     /// whole Hausdorff distance (44 ‰). Its pass takes out that point alone and puts it
     /// back, now beside its neighbours (29 ‰).
     Stray,
+    /// Bridges that separate the mesh, and the piece hanging on them ([`super::pieces`]):
+    /// its pass takes the piece out whole and grows it back front by front from where it
+    /// meets the rest ([`fronts`]), so that it does not regrow across the gap.
+    Hanging,
 }
 
 /// Whether none of `v`'s mesh neighbours is among its `SPACING_NEIGHBOUR` nearest points.
@@ -175,7 +184,7 @@ fn long_edges(
                             .any(|(p, n)| (w - p).dot(n).abs() > FLAT * len)
                     })
                 }
-                Target::Bridge => {
+                Target::Bridge | Target::Hanging => {
                     crowding().is_empty()
                         && [a, b]
                             .into_iter()
@@ -185,6 +194,10 @@ fn long_edges(
             hit.then_some((excess, h))
         })
         .collect();
+    if target == Target::Hanging {
+        let pieces = Pieces::cut(mesh, out.iter().map(|e| e.1));
+        out.retain(|e| pieces.hanging(mesh, e.1).is_some());
+    }
     out.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
     out
 }
@@ -198,6 +211,14 @@ fn median_edge(mesh: &Mesh, pos: &[Point], v: VertexId) -> f64 {
         .collect();
     let mid = lens.len() / 2;
     *lens.select_nth_unstable_by(mid, f64::total_cmp).1
+}
+
+/// The vertices of the piece hanging on bridge `h` ([`Pieces::hanging`], the mesh cut at
+/// every bridge), if it has at most `budget` of them: the whole piece goes out and back in,
+/// so the tube it hangs on is gone when the points return.
+fn hanging(mesh: &Mesh, pieces: &Pieces, h: HalfEdgeId, budget: usize) -> Option<Vec<VertexId>> {
+    let piece = pieces.vertices(mesh, pieces.hanging(mesh, h)?);
+    (piece.len() <= budget).then_some(piece)
 }
 
 fn total_excess(edges: &[(f64, HalfEdgeId)]) -> f64 {
@@ -254,6 +275,7 @@ fn pass(
     pos: &[Point],
     oracle: &mut ContactOracle,
     targets: &[VertexId],
+    regrow: impl FnOnce(&[VertexId]) -> Vec<Vec<u32>>,
     settings: OptimizeSettings,
     flips: &mut FlipSession,
 ) -> Result<Option<u64>, ReconError> {
@@ -277,22 +299,80 @@ fn pass(
     if removed.is_empty() {
         return Ok(None);
     }
-    let sub: Vec<Point> = removed.iter().map(|&v| pos[v as usize]).collect();
-    let groups: Vec<Vec<u32>> = coarse_levels(&sub, 0)
-        .into_iter()
-        .map(|level| level.into_iter().map(|i| removed[i as usize]).collect())
-        .collect();
     complete(
         mesh,
         pos,
         oracle,
-        groups,
+        regrow(&removed),
         settings,
         Ranking::Distance,
         flips,
         &Silent,
     )?;
     Ok(Some(removed.len() as u64))
+}
+
+/// The removed points coarse to fine ([`coarse_levels`]), spread over the region first.
+fn coarse_to_fine(pos: &[Point], removed: &[VertexId]) -> Vec<Vec<u32>> {
+    let sub: Vec<Point> = removed.iter().map(|&v| pos[v as usize]).collect();
+    coarse_levels(&sub, 0)
+        .into_iter()
+        .map(|level| level.into_iter().map(|i| removed[i as usize]).collect())
+        .collect()
+}
+
+/// The removed points in fronts that grow from the mesh left: first those with a point
+/// still in the mesh among their `SPACING_NEIGHBOUR` nearest, then those with one of the
+/// first among theirs, and so on; points no front reaches come last. Each front goes in
+/// beside the one before, so a piece grows back out of where it meets the rest of the
+/// surface rather than into whatever face is nearest across a gap (a man's leg, taken out
+/// whole, went straight back onto the other heel when put back coarse to fine).
+fn fronts(pos: &[Point], tree: &KdTree, removed: &[VertexId]) -> Vec<Vec<u32>> {
+    use rayon::prelude::*;
+    const UNREACHED: usize = usize::MAX;
+    // The front of each point: 0 for the mesh left, UNREACHED for removed points so far.
+    let mut front = vec![0; pos.len()];
+    for &v in removed {
+        front[v as usize] = UNREACHED;
+    }
+    let near: Vec<Vec<u32>> = removed
+        .par_iter()
+        .map(|&v| {
+            tree.nearest(&pos[v as usize], SPACING_NEIGHBOUR + 1)
+                .into_iter()
+                .map(|(_, w)| w)
+                .filter(|&w| w != v)
+                .collect()
+        })
+        .collect();
+    let mut out: Vec<Vec<u32>> = Vec::new();
+    loop {
+        let k = out.len() + 1;
+        let next: Vec<u32> = removed
+            .iter()
+            .zip(&near)
+            .filter(|&(&v, ws)| {
+                front[v as usize] == UNREACHED && ws.iter().any(|&w| front[w as usize] < k)
+            })
+            .map(|(&v, _)| v)
+            .collect();
+        if next.is_empty() {
+            break;
+        }
+        for &v in &next {
+            front[v as usize] = k;
+        }
+        out.push(next);
+    }
+    let rest: Vec<u32> = removed
+        .iter()
+        .copied()
+        .filter(|&v| front[v as usize] == UNREACHED)
+        .collect();
+    if !rest.is_empty() {
+        out.push(rest);
+    }
+    out
 }
 
 /// Repairs `mesh` (every point of `pos` a vertex) region by region, keeping the passes that
@@ -316,6 +396,8 @@ pub fn repair(
     };
     let membranes = ctx.repair_kind(mesh, oracle, flips, Target::Membrane, &mut out)?;
     (out.long_edges_before, out.long_edges_after) = membranes;
+    let hanging = ctx.repair_kind(mesh, oracle, flips, Target::Hanging, &mut out)?;
+    (out.hanging_before, out.hanging_after) = hanging;
     let bridges = ctx.repair_kind(mesh, oracle, flips, Target::Bridge, &mut out)?;
     (out.bridges_before, out.bridges_after) = bridges;
     // Last: the stray points' passes are small and only lower the energy, and run first
@@ -348,6 +430,8 @@ impl Context<'_> {
         let (pos, tree, spacing) = (self.pos, self.tree, self.spacing);
         let mut seen = vec![false; pos.len()];
         let mut out = Vec::new();
+        let pieces =
+            (target == Target::Hanging).then(|| Pieces::cut(mesh, long.iter().map(|e| e.1)));
         for &(_, h) in long {
             let (u, v) = (mesh.origin(h), mesh.target(h));
             if blocked[u as usize] || blocked[v as usize] {
@@ -370,6 +454,10 @@ impl Context<'_> {
                         .chain([u, v])
                         .collect()
                 }
+                Target::Hanging => pieces
+                    .as_ref()
+                    .and_then(|p| hanging(mesh, p, h, budget))
+                    .unwrap_or_default(),
                 // A stray point alone: its neighbours are where it belongs.
                 Target::Stray => [u, v]
                     .into_iter()
@@ -413,7 +501,11 @@ impl Context<'_> {
             }
             work += targets.len();
             let (saved_mesh, saved_stats) = (mesh.clone(), flips.stats);
-            let kept = match pass(mesh, pos, oracle, &targets, settings, flips) {
+            let regrow = |removed: &[VertexId]| match target {
+                Target::Hanging => fronts(pos, tree, removed),
+                _ => coarse_to_fine(pos, removed),
+            };
+            let kept = match pass(mesh, pos, oracle, &targets, regrow, settings, flips) {
                 Ok(Some(n)) => {
                     let now = long_edges(mesh, pos, tree, spacing, target);
                     let e = settings.criterion.energy(mesh, pos);
@@ -526,6 +618,32 @@ mod tests {
         assert_eq!(count(3, Target::Bridge), 0);
         // Nothing lies near any band edge's middle: no membranes either way.
         assert_eq!(count(2, Target::Membrane) + count(3, Target::Membrane), 0);
+    }
+
+    #[test]
+    fn fronts_grow_from_the_points_left_in_the_mesh() {
+        // A row of points 1 apart; the last 20 are taken out. Their fronts start next to
+        // the 10 left and move outwards, whatever order they were taken out in.
+        let pos: Vec<Point> = (0..30)
+            .map(|i| Point::new(f64::from(i), 0.0, 0.0))
+            .collect();
+        let tree = KdTree::over(&pos);
+        let removed: Vec<u32> = (10..30).rev().collect();
+        let fronts = super::fronts(&pos, &tree, &removed);
+        let all: Vec<u32> = fronts.concat();
+        assert_eq!(all.len(), removed.len());
+        // Every point's front is never before that of a point nearer the points left.
+        let front_of = |v: u32| fronts.iter().position(|f| f.contains(&v)).unwrap();
+        assert!((10..29).all(|v| front_of(v) <= front_of(v + 1)));
+        // The first front is the points with one of the ten left among their 8 nearest.
+        let mut first = fronts[0].clone();
+        first.sort_unstable();
+        assert_eq!(first, (10..14).collect::<Vec<u32>>());
+        assert_eq!(front_of(29), fronts.len() - 1);
+        // A point that no front reaches (nothing left near it, nor near its neighbours)
+        // comes last.
+        let far: Vec<u32> = (0..30).collect();
+        assert_eq!(super::fronts(&pos, &tree, &far), vec![far.clone()]);
     }
 
     #[test]
