@@ -6,12 +6,14 @@
 //! elsewhere, over a sheet of the true surface that blocks every flip to the short diagonals
 //! (bunny ears: edges 12× the local spacing, Hausdorff 90 ‰). *Bridges*: triangles from one
 //! sheet of the surface to a nearby other one, across the empty gap between them, where the
-//! surface should fold round instead. *Stray points*: a point joined to none of its nearest
-//! points, by long edges to a face far away. Emptying the region undoes all three: every
-//! vertex near a long edge (within half its length of its middle; about a bridge's ends too;
-//! a stray point alone) is flipped down to degree 3 and removed (each step exact-checked like
-//! any flip), then the removed points go back coarse to fine into the faces nearest them,
-//! and the region is optimised again.
+//! surface should fold round instead; when such a bridge is a tube that cuts the mesh in
+//! two, the smaller piece *hangs* on it ([`super::pieces`]). *Stray points*: a point joined
+//! to none of its nearest points, by long edges to a face far away. Emptying the region
+//! undoes them: every vertex near a long edge (within half its length of its middle; about
+//! a bridge's ends too; a hanging piece whole; a stray point alone) is flipped down to
+//! degree 3 and removed (each step exact-checked like any flip), then the removed points go
+//! back into the faces nearest them (coarse to fine; a hanging piece front by front from
+//! where it meets the rest), and the region is optimised again.
 //!
 //! A pass is kept only if it shortens the long edges without raising the criterion's energy;
 //! otherwise the mesh is restored, so repair never makes a result worse by either measure and
@@ -213,14 +215,6 @@ fn median_edge(mesh: &Mesh, pos: &[Point], v: VertexId) -> f64 {
     *lens.select_nth_unstable_by(mid, f64::total_cmp).1
 }
 
-/// The vertices of the piece hanging on bridge `h` ([`Pieces::hanging`], the mesh cut at
-/// every bridge), if it has at most `budget` of them: the whole piece goes out and back in,
-/// so the tube it hangs on is gone when the points return.
-fn hanging(mesh: &Mesh, pieces: &Pieces, h: HalfEdgeId, budget: usize) -> Option<Vec<VertexId>> {
-    let piece = pieces.vertices(mesh, pieces.hanging(mesh, h)?);
-    (piece.len() <= budget).then_some(piece)
-}
-
 fn total_excess(edges: &[(f64, HalfEdgeId)]) -> f64 {
     edges.iter().map(|e| e.0).sum()
 }
@@ -376,8 +370,9 @@ fn fronts(pos: &[Point], tree: &KdTree, removed: &[VertexId]) -> Vec<Vec<u32>> {
 }
 
 /// Repairs `mesh` (every point of `pos` a vertex) region by region, keeping the passes that
-/// shorten the long edges without raising the energy: membranes first, then bridges, each
-/// with its own budget, so passes refused over one kind never use up the other's.
+/// shorten the long edges without raising the energy: membranes, then hanging pieces and
+/// bridges (in the better of two orders), then stray points, each with its own budget, so
+/// passes refused over one kind never use up another's.
 pub fn repair(
     mesh: &mut Mesh,
     pos: &[Point],
@@ -396,14 +391,26 @@ pub fn repair(
     };
     let membranes = ctx.repair_kind(mesh, oracle, flips, Target::Membrane, &mut out)?;
     (out.long_edges_before, out.long_edges_after) = membranes;
-    let hanging = ctx.repair_kind(mesh, oracle, flips, Target::Hanging, &mut out)?;
-    (out.hanging_before, out.hanging_after) = hanging;
-    let bridges = ctx.repair_kind(mesh, oracle, flips, Target::Bridge, &mut out)?;
-    (out.bridges_before, out.bridges_after) = bridges;
-    // Last: the stray points' passes are small and only lower the energy, and run first
-    // they changed the path of the membrane passes (camel's 40 z-slices: 30 → 151 ‰).
-    let strays = ctx.repair_kind(mesh, oracle, flips, Target::Stray, &mut out)?;
-    (out.strays_before, out.strays_after) = strays;
+    // Hanging pieces and the other bridges are often the same edges, and the tier that
+    // goes first decides how they are mended. Either order wins somewhere: pieces first
+    // mended cow's 40 z-slices (70.5 → 35.7 ‰, one start) where, after the bridge passes,
+    // no piece was left to find; bridges first kept triceratops' vertices at 18.4 ‰ (82.5
+    // the other way) and bunny00's at 0.49 ‰ (10.4). So when a piece was mended, the
+    // bridges-first order runs too, from the same mesh, and the lower energy is kept.
+    let (start, start_stats, start_out) = (mesh.clone(), flips.stats, out);
+    let pieces_first = [Target::Hanging, Target::Bridge];
+    if ctx.bridges_and_strays(mesh, oracle, flips, &mut out, pieces_first)? > 0 {
+        let first = (std::mem::replace(mesh, start), flips.stats, out);
+        (flips.stats, out) = (start_stats, start_out);
+        oracle.refresh(mesh, pos)?;
+        let bridges_first = [Target::Bridge, Target::Hanging];
+        ctx.bridges_and_strays(mesh, oracle, flips, &mut out, bridges_first)?;
+        let energy = |m: &Mesh| settings.criterion.energy(m, pos);
+        if energy(&first.0) <= energy(mesh) {
+            (*mesh, flips.stats, out) = first;
+            oracle.refresh(mesh, pos)?;
+        }
+    }
     Ok(out)
 }
 
@@ -416,6 +423,34 @@ struct Context<'a> {
 }
 
 impl Context<'_> {
+    /// The hanging-piece and bridge tiers in `order`, then the stray points; returns the
+    /// passes the hanging-piece tier kept.
+    fn bridges_and_strays(
+        &self,
+        mesh: &mut Mesh,
+        oracle: &mut ContactOracle,
+        flips: &mut FlipSession,
+        out: &mut RepairStats,
+        order: [Target; 2],
+    ) -> Result<u64, ReconError> {
+        let mut hanging_passes = 0;
+        for target in order {
+            let passes = out.passes;
+            let counts = self.repair_kind(mesh, oracle, flips, target, out)?;
+            if target == Target::Hanging {
+                (out.hanging_before, out.hanging_after) = counts;
+                hanging_passes = out.passes - passes;
+            } else {
+                (out.bridges_before, out.bridges_after) = counts;
+            }
+        }
+        // Last: the stray points' passes are small and only lower the energy, and run first
+        // they changed the path of the membrane passes (camel's 40 z-slices: 30 → 151 ‰).
+        let strays = self.repair_kind(mesh, oracle, flips, Target::Stray, out)?;
+        (out.strays_before, out.strays_after) = strays;
+        Ok(hanging_passes)
+    }
+
     /// The vertices near the long edges without a blocked endpoint (within half an edge's
     /// length of its middle, and for a bridge also within `BRIDGE_ENDS` local spacings of
     /// its ends), longest first, at most about `budget`.
@@ -430,8 +465,10 @@ impl Context<'_> {
         let (pos, tree, spacing) = (self.pos, self.tree, self.spacing);
         let mut seen = vec![false; pos.len()];
         let mut out = Vec::new();
+        // For hanging pieces: the mesh cut at every bridge, and the pieces taken so far.
         let pieces =
             (target == Target::Hanging).then(|| Pieces::cut(mesh, long.iter().map(|e| e.1)));
+        let mut taken = Vec::new();
         for &(_, h) in long {
             let (u, v) = (mesh.origin(h), mesh.target(h));
             if blocked[u as usize] || blocked[v as usize] {
@@ -454,9 +491,17 @@ impl Context<'_> {
                         .chain([u, v])
                         .collect()
                 }
+                // The whole piece goes out and back in, so the tube it hangs on is gone when
+                // its points return; a piece larger than a pass is left alone.
                 Target::Hanging => pieces
                     .as_ref()
-                    .and_then(|p| hanging(mesh, p, h, budget))
+                    .and_then(|p| Some((p, p.hanging(mesh, h)?)))
+                    .filter(|&(_, piece)| !taken.contains(&piece))
+                    .map(|(p, piece)| {
+                        taken.push(piece);
+                        p.vertices(mesh, piece)
+                    })
+                    .filter(|vs| vs.len() <= budget)
                     .unwrap_or_default(),
                 // A stray point alone: its neighbours are where it belongs.
                 Target::Stray => [u, v]
