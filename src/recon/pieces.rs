@@ -67,7 +67,7 @@ impl Pieces {
     }
 
     /// The piece hanging on the edge of `h`: when no piece reaches both its ends, the
-    /// smaller of the largest pieces at each end. `None` when a piece has a face at both
+    /// smaller of the largest pieces at each end (the first of two of one size). `None` when a piece has a face at both
     /// ends (the edge separates nothing) or an end has none.
     pub fn hanging(&self, mesh: &Mesh, h: HalfEdgeId) -> Option<u32> {
         let (a, b) = (self.at(mesh, mesh.origin(h)), self.at(mesh, mesh.target(h)));
@@ -76,11 +76,9 @@ impl Pieces {
         }
         let largest = |ps: &[u32]| ps.iter().copied().max_by_key(|&p| self.sizes[p as usize]);
         let (pa, pb) = (largest(&a)?, largest(&b)?);
-        Some(if self.sizes[pa as usize] <= self.sizes[pb as usize] {
-            pa
-        } else {
-            pb
-        })
+        // Of two pieces of one size, the first, so that every edge of a tube picks the same.
+        let key = |p: u32| (self.sizes[p as usize], p);
+        Some(if key(pa) <= key(pb) { pa } else { pb })
     }
 
     /// The vertices of the faces of `piece`, each once, in order of first face.

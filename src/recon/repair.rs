@@ -666,6 +666,43 @@ mod tests {
     }
 
     #[test]
+    fn a_cap_on_a_tube_of_bridges_hangs_and_goes_out_whole() {
+        // Two rings: the band of bridges between the caps cuts the mesh in two, and the
+        // region of the first edge is one whole cap, rim and centre.
+        let (mesh, pos) = tube(2);
+        let tree = KdTree::over(&pos);
+        let spacing = local_spacing(&pos, &tree);
+        let long = long_edges(&mesh, &pos, &tree, &spacing, Target::Hanging);
+        assert_eq!(long.len(), 24);
+        let ctx = Context {
+            pos: &pos,
+            tree: &tree,
+            spacing: &spacing,
+            settings: OptimizeSettings {
+                criterion: &crate::geometry::criteria::MeanCurvature,
+                optimizer: crate::recon::Optimizer::Mefa,
+                depth: 4,
+            },
+        };
+        let none = vec![false; pos.len()];
+        let mut region = ctx.region(&mesh, &long, &none, 64, Target::Hanging);
+        region.sort_unstable();
+        let bottom: Vec<u32> = (0..12).chain([24]).collect();
+        let top: Vec<u32> = (12..24).chain([25]).collect();
+        // The caps are the same size: every band edge picks the same one.
+        assert!(region == bottom || region == top, "{region:?}");
+        // A cap larger than a pass is left alone.
+        assert!(ctx
+            .region(&mesh, &long, &none, 12, Target::Hanging)
+            .is_empty());
+        // Three rings: the band edges are no bridges, so nothing hangs.
+        let (mesh, pos) = tube(3);
+        let tree = KdTree::over(&pos);
+        let spacing = local_spacing(&pos, &tree);
+        assert!(long_edges(&mesh, &pos, &tree, &spacing, Target::Hanging).is_empty());
+    }
+
+    #[test]
     fn fronts_grow_from_the_points_left_in_the_mesh() {
         // A row of points 1 apart; the last 20 are taken out. Their fronts start next to
         // the 10 left and move outwards, whatever order they were taken out in.
