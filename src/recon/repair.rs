@@ -665,6 +665,20 @@ mod tests {
         assert_eq!(count(2, Target::Membrane) + count(3, Target::Membrane), 0);
     }
 
+    /// A repair context under mean curvature and MEFA-4, the defaults.
+    fn mean_mefa<'a>(pos: &'a [Point], tree: &'a KdTree, spacing: &'a [f64]) -> Context<'a> {
+        Context {
+            pos,
+            tree,
+            spacing,
+            settings: OptimizeSettings {
+                criterion: &crate::geometry::criteria::MeanCurvature,
+                optimizer: crate::recon::Optimizer::Mefa,
+                depth: 4,
+            },
+        }
+    }
+
     #[test]
     fn a_cap_on_a_tube_of_bridges_hangs_and_goes_out_whole() {
         // Two rings: the band of bridges between the caps cuts the mesh in two, and the
@@ -674,16 +688,7 @@ mod tests {
         let spacing = local_spacing(&pos, &tree);
         let long = long_edges(&mesh, &pos, &tree, &spacing, Target::Hanging);
         assert_eq!(long.len(), 24);
-        let ctx = Context {
-            pos: &pos,
-            tree: &tree,
-            spacing: &spacing,
-            settings: OptimizeSettings {
-                criterion: &crate::geometry::criteria::MeanCurvature,
-                optimizer: crate::recon::Optimizer::Mefa,
-                depth: 4,
-            },
-        };
+        let ctx = mean_mefa(&pos, &tree, &spacing);
         let none = vec![false; pos.len()];
         let mut region = ctx.region(&mesh, &long, &none, 64, Target::Hanging);
         region.sort_unstable();
@@ -761,16 +766,7 @@ mod tests {
         ends.sort_unstable();
         assert_eq!(ends, [[r0, p], [r1, p], [bottom, p]]);
         // The pass takes out the stray point alone.
-        let ctx = Context {
-            pos: &pos,
-            tree: &tree,
-            spacing: &spacing,
-            settings: OptimizeSettings {
-                criterion: &crate::geometry::criteria::MeanCurvature,
-                optimizer: crate::recon::Optimizer::Mefa,
-                depth: 4,
-            },
-        };
+        let ctx = mean_mefa(&pos, &tree, &spacing);
         let long = long_edges(&mesh, &pos, &tree, &spacing, Target::Stray);
         let none = vec![false; pos.len()];
         assert_eq!(ctx.region(&mesh, &long, &none, 64, Target::Stray), [p]);
