@@ -262,8 +262,9 @@ fn take_out(mesh: &mut Mesh, pos: &[Point], oracle: &mut ContactOracle, v: Verte
     true
 }
 
-/// One pass: take out the region's points, put them back. `Ok(None)` when nothing could be
-/// taken out; `Err(Unplaced)` when some point found no place again (the caller restores).
+/// One pass: take out the region's points, put them back in the groups `regrow` makes of
+/// them. `Ok(None)` when nothing could be taken out; `Err(Unplaced)` when some point found
+/// no place again (the caller restores).
 fn pass(
     mesh: &mut Mesh,
     pos: &[Point],
@@ -453,7 +454,8 @@ impl Context<'_> {
 
     /// The vertices near the long edges without a blocked endpoint (within half an edge's
     /// length of its middle, and for a bridge also within `BRIDGE_ENDS` local spacings of
-    /// its ends), longest first, at most about `budget`.
+    /// its ends; for a hanging piece, the whole piece), longest first, at most about
+    /// `budget`.
     fn region(
         &self,
         mesh: &Mesh,
