@@ -139,15 +139,18 @@ fn is_stray(mesh: &Mesh, pos: &[Point], tree: &KdTree, v: VertexId) -> bool {
         .any(|h| near.iter().any(|&(_, w)| w == mesh.target(h)))
 }
 
-/// The long edges of `target`'s kind as (excess length, half-edge), longest excess first:
-/// edges longer than `LONG` local spacings that pass `target`'s test.
-fn long_edges(
-    mesh: &Mesh,
-    pos: &[Point],
-    tree: &KdTree,
-    spacing: &[f64],
-    target: Target,
-) -> Vec<(f64, HalfEdgeId)> {
+/// The long edges of one kind, and for hanging pieces the pieces they hang on.
+struct Long {
+    /// (Excess length, half-edge), longest excess first.
+    edges: Vec<(f64, HalfEdgeId)>,
+    /// For `Target::Hanging`: the mesh cut at every bridge. It stays valid as long as the
+    /// mesh it was cut from: a refused pass restores that mesh, ids included.
+    pieces: Option<Pieces>,
+}
+
+/// The long edges of `target`'s kind: edges longer than `LONG` local spacings that pass
+/// `target`'s test.
+fn long_edges(mesh: &Mesh, pos: &[Point], tree: &KdTree, spacing: &[f64], target: Target) -> Long {
     use rayon::prelude::*;
     let edges: Vec<HalfEdgeId> = mesh.edges().collect();
     let mut out: Vec<(f64, HalfEdgeId)> = edges
@@ -196,12 +199,13 @@ fn long_edges(
             hit.then_some((excess, h))
         })
         .collect();
-    if target == Target::Hanging {
+    let pieces = (target == Target::Hanging).then(|| {
         let pieces = Pieces::cut(mesh, out.iter().map(|e| e.1));
         out.retain(|e| pieces.hanging(mesh, e.1).is_some());
-    }
+        pieces
+    });
     out.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
-    out
+    Long { edges: out, pieces }
 }
 
 /// The median length of the edges at `v`.
@@ -459,7 +463,7 @@ impl Context<'_> {
     fn region(
         &self,
         mesh: &Mesh,
-        long: &[(f64, HalfEdgeId)],
+        long: &Long,
         blocked: &[bool],
         budget: usize,
         target: Target,
@@ -467,11 +471,9 @@ impl Context<'_> {
         let (pos, tree, spacing) = (self.pos, self.tree, self.spacing);
         let mut seen = vec![false; pos.len()];
         let mut out = Vec::new();
-        // For hanging pieces: the mesh cut at every bridge, and the pieces taken so far.
-        let pieces =
-            (target == Target::Hanging).then(|| Pieces::cut(mesh, long.iter().map(|e| e.1)));
+        // For hanging pieces: the pieces taken so far.
         let mut taken = Vec::new();
-        for &(_, h) in long {
+        for &(_, h) in &long.edges {
             let (u, v) = (mesh.origin(h), mesh.target(h));
             if blocked[u as usize] || blocked[v as usize] {
                 continue;
@@ -495,7 +497,8 @@ impl Context<'_> {
                 }
                 // The whole piece goes out and back in, so the tube it hangs on is gone when
                 // its points return; a piece larger than a pass is left alone.
-                Target::Hanging => pieces
+                Target::Hanging => long
+                    .pieces
                     .as_ref()
                     .and_then(|p| Some((p, p.hanging(mesh, h)?)))
                     .filter(|&(_, piece)| !taken.contains(&piece))
@@ -535,7 +538,7 @@ impl Context<'_> {
     ) -> Result<(u64, u64), ReconError> {
         let (pos, tree, spacing, settings) = (self.pos, self.tree, self.spacing, self.settings);
         let mut long = long_edges(mesh, pos, tree, spacing, target);
-        let before = long.len() as u64;
+        let before = long.edges.len() as u64;
         let budget = (pos.len() / 4).clamp(64, MAX_REGION);
         let mut energy = settings.criterion.energy(mesh, pos);
         // Vertices of regions whose pass was refused: left alone from then on.
@@ -556,7 +559,8 @@ impl Context<'_> {
                 Ok(Some(n)) => {
                     let now = long_edges(mesh, pos, tree, spacing, target);
                     let e = settings.criterion.energy(mesh, pos);
-                    let better = total_excess(&now) < total_excess(&long) && e <= energy;
+                    let better =
+                        total_excess(&now.edges) < total_excess(&long.edges) && e <= energy;
                     if better {
                         (long, energy) = (now, e);
                         out.passes += 1;
@@ -578,7 +582,7 @@ impl Context<'_> {
                 oracle.refresh(mesh, pos)?;
             }
         }
-        Ok((before, long.len() as u64))
+        Ok((before, long.edges.len() as u64))
     }
 }
 
@@ -656,7 +660,7 @@ mod tests {
             let (mesh, pos) = tube(rings);
             let tree = KdTree::over(&pos);
             let spacing = local_spacing(&pos, &tree);
-            long_edges(&mesh, &pos, &tree, &spacing, target).len()
+            long_edges(&mesh, &pos, &tree, &spacing, target).edges.len()
         };
         // Two rings: every rim point has two rim edges and its cap's centre close by, so its
         // two band edges are bridges, as between two sheets of a fold.
@@ -689,7 +693,7 @@ mod tests {
         let tree = KdTree::over(&pos);
         let spacing = local_spacing(&pos, &tree);
         let long = long_edges(&mesh, &pos, &tree, &spacing, Target::Hanging);
-        assert_eq!(long.len(), 24);
+        assert_eq!(long.edges.len(), 24);
         let ctx = mean_mefa(&pos, &tree, &spacing);
         let none = vec![false; pos.len()];
         let mut region = ctx.region(&mesh, &long, &none, 64, Target::Hanging);
@@ -706,7 +710,9 @@ mod tests {
         let (mesh, pos) = tube(3);
         let tree = KdTree::over(&pos);
         let spacing = local_spacing(&pos, &tree);
-        assert!(long_edges(&mesh, &pos, &tree, &spacing, Target::Hanging).is_empty());
+        assert!(long_edges(&mesh, &pos, &tree, &spacing, Target::Hanging)
+            .edges
+            .is_empty());
     }
 
     #[test]
@@ -758,6 +764,7 @@ mod tests {
             .collect();
         assert_eq!(stray, [p]);
         let mut ends: Vec<[u32; 2]> = long_edges(&mesh, &pos, &tree, &spacing, Target::Stray)
+            .edges
             .iter()
             .map(|&(_, h)| {
                 let mut e = [mesh.origin(h), mesh.target(h)];
@@ -803,7 +810,7 @@ mod tests {
             let mesh = Mesh::from_faces(pos.len(), &faces).unwrap();
             let tree = KdTree::over(&pos);
             let long = long_edges(&mesh, &pos, &tree, &[0.1; 6], Target::Membrane);
-            long.iter().any(|&(_, h)| {
+            long.edges.iter().any(|&(_, h)| {
                 let mut ends = [mesh.origin(h), mesh.target(h)];
                 ends.sort_unstable();
                 ends == [0, 2]
