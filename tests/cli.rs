@@ -79,11 +79,26 @@ fn reconstructs_the_shipped_dumbbell_slices() {
     // Four starts by default; the kept one has the lowest energy and is the one reported.
     let starts = r["starts"].as_array().unwrap();
     assert_eq!(starts.len(), 4, "{r}");
-    let rankings: Vec<&str> = starts
+    let plans: Vec<(&str, u64, &str)> = starts
         .iter()
-        .map(|s| s["ranking"].as_str().unwrap())
+        .map(|s| {
+            let (order, ranking) = (s["order"].as_str(), s["ranking"].as_str());
+            (
+                order.unwrap(),
+                s["insertion_depth"].as_u64().unwrap(),
+                ranking.unwrap(),
+            )
+        })
         .collect();
-    assert_eq!(rankings, ["spread", "spread", "distance", "distance"]);
+    assert_eq!(
+        plans,
+        [
+            ("thesis", 4, "spread"),
+            ("thesis", 4, "distance"),
+            ("coarse", 2, "spread"),
+            ("coarse", 1, "spread")
+        ]
+    );
     let kept = &starts[r["kept_start"].as_u64().unwrap() as usize];
     assert_eq!(kept["energy"], r["energy_after"]);
     for s in starts {
@@ -91,7 +106,8 @@ fn reconstructs_the_shipped_dumbbell_slices() {
     }
     let single = assert_reconstructs(&input, 2172, &["--starts", "1", "--no-repair"]);
     assert_eq!(single["starts"].as_array().unwrap().len(), 1);
-    assert_eq!(single["starts"][0]["carcase_depth"], 4);
+    assert_eq!(single["starts"][0]["order"], "thesis");
+    assert_eq!(single["starts"][0]["insertion_depth"], 4);
     assert_eq!(single["starts"][0]["ranking"], "spread");
 }
 

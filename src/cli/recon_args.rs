@@ -39,9 +39,10 @@ pub struct ReconOptArgs {
     #[arg(long)]
     pub no_repair: bool,
     /// Independent reconstructions, run two at a time, the one of lowest energy kept: 1 is
-    /// the thesis' single run; then one whose carcase batches are optimised at most 2 flips
-    /// deep, then both with the other --ranking (different paths, often a much better
-    /// result; 4 take about twice the time of 2, 2 about 1.2 times that of 1).
+    /// the thesis' single run; then the other --ranking, then coarse to fine (--order
+    /// coarse) optimised at most 2 flips deep while inserting, then with EFA alone while
+    /// inserting (different paths, often a much better result; on a 100k sphere 4 take 1.7
+    /// times the time of 1, 2 take 1.2 times).
     #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u8).range(1..=4))]
     pub starts: u8,
 }

@@ -188,7 +188,10 @@ pub fn run(args: &ReconstructArgs) -> Result<()> {
                 .starts
                 .iter()
                 .map(|s| {
-                    let plan = format!("carcase depth {}, {:?}", s.carcase_depth, s.ranking);
+                    let plan = format!(
+                        "{:?} order, insertion depth {}, {:?}",
+                        s.order, s.insertion_depth, s.ranking
+                    );
                     match &s.error {
                         None => format!("{:.6} ({})", s.energy, plan.to_lowercase()),
                         Some(e) => format!("failed ({}): {e}", plan.to_lowercase()),

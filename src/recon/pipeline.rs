@@ -54,8 +54,8 @@ pub struct ReconOptions {
     /// (not in the thesis; `false` is its plain variant).
     pub repair: bool,
     /// Independent reconstructions, the one of lowest energy kept: 1 is the thesis' single
-    /// run; up to 4 ([`super::starts::plans`]: the carcase optimised shallower, the other
-    /// site ranking, both).
+    /// run; up to 4 ([`super::starts::plans`]: the other site ranking, then coarse to fine
+    /// with shallow flips and with none during insertion).
     pub starts: usize,
 }
 
@@ -127,8 +127,10 @@ pub struct ReconReport {
 /// One independent reconstruction of a multi-start run.
 #[derive(Clone, Debug, Default, serde::Serialize)]
 pub struct StartReport {
-    /// MEFA depth of the optimisation after each carcase batch.
-    pub carcase_depth: usize,
+    /// Its insertion order.
+    pub order: Order,
+    /// MEFA depth of the optimisation after each insertion batch.
+    pub insertion_depth: usize,
     /// How it ranked visible faces of one kind.
     pub ranking: Ranking,
     /// Its final energy (NaN when it failed).
@@ -205,7 +207,8 @@ pub fn reconstruct(
     // Only the best mesh so far is kept, so memory holds at most three starts' meshes.
     run_all(&plans, progress, build_one, |i, result, seconds| {
         let mut start = StartReport {
-            carcase_depth: plans[i].carcase_depth,
+            order: plans[i].order,
+            insertion_depth: plans[i].insertion_depth,
             ranking: plans[i].ranking,
             energy: f64::NAN,
             seconds,
@@ -257,8 +260,8 @@ pub fn reconstruct(
     Ok(Reconstruction { mesh: out, report })
 }
 
-/// One start: tetrahedron → carcase (optimised as deep as `plan` says) → completion → final
-/// optimisation → repair, on the merged points `pos`.
+/// One start: tetrahedron → carcase → completion (the insertion batches optimised as deep as
+/// `plan` says) → final optimisation → repair, on the merged points `pos`.
 fn build(
     pos: &[Point],
     opts: &ReconOptions,
@@ -273,8 +276,12 @@ fn build(
     };
     let ranking = plan.ranking;
     let order = stage(&mut report, "reorder", || {
-        Ok((insertion_order(pos, opts.order, opts.seed), 0, 0))
+        Ok((insertion_order(pos, plan.order, opts.seed), 0, 0))
     })?;
+    let insertion = OptimizeSettings {
+        depth: plan.insertion_depth,
+        ..settings
+    };
     let (tet, faces) = initial_tetrahedron(pos, &order).ok_or(ReconError::Coplanar(pos.len()))?;
     let mut mesh = Mesh::from_faces(pos.len(), &faces).expect("a tetrahedron is a valid mesh");
     let mut oracle = ContactOracle::new(&mesh, pos)?;
@@ -286,7 +293,7 @@ fn build(
         Batch::Size(k) => k,
         Batch::All => rest.len(),
     };
-    let coarse = opts.order == Order::Coarse;
+    let coarse = plan.order == Order::Coarse;
     let waiting = stage(&mut report, "carcase", || {
         if coarse {
             // Coarse to fine needs no carcase: every level goes straight to the completion.
@@ -299,10 +306,7 @@ fn build(
             tet[0],
             &rest,
             batch,
-            OptimizeSettings {
-                depth: plan.carcase_depth,
-                ..settings
-            },
+            insertion,
             ranking,
             &mut flips,
             progress,
@@ -329,7 +333,8 @@ fn build(
             pos,
             &mut oracle,
             groups,
-            settings,
+            // The coarse order's rounds are its insertion batches.
+            if coarse { insertion } else { settings },
             ranking,
             &mut flips,
             progress,
@@ -495,7 +500,8 @@ mod tests {
             .starts
             .iter()
             .map(|s| StartPlan {
-                carcase_depth: s.carcase_depth,
+                order: s.order,
+                insertion_depth: s.insertion_depth,
                 ranking: s.ranking,
             })
             .collect();

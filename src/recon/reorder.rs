@@ -13,10 +13,11 @@ use rayon::prelude::*;
 use crate::geometry::Point;
 
 /// The insertion order.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Order {
     /// Thesis alg. 8.2.4: v* first, then by decreasing distance from v*.
+    #[default]
     Thesis,
     /// As given (the first point is v*).
     Input,

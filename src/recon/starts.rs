@@ -1,55 +1,89 @@
 //! Several independent reconstructions, the one of lowest energy kept (beyond the thesis).
 //!
-//! Where a membrane or a bridge forms depends on the insertion path, and two choices that
-//! change nothing but the path move single results by large factors in both directions:
-//! how deep MEFA searches after each carcase batch, and how a point ranks the visible faces
-//! of one kind (summed distance to the corners, or distance to the face). The criterion's
-//! energy tells the good path from the bad without the true surface (README, "Four
-//! starts"), so the starts are these choices' combinations, the user's own first.
+//! Where a membrane or a bridge forms depends on the insertion path, and choices that change
+//! nothing but the path move single results by large factors in both directions: the order
+//! the points go in (the thesis' sweep away from v*, or coarse to fine), how deep MEFA
+//! searches after each insertion batch, and how a point ranks the visible faces of one kind
+//! (summed distance to the corners, or distance to the face). The criterion's energy tells
+//! the good path from the bad without the true surface (README, "Four starts"), so the
+//! starts are four such paths, the user's own options first.
 
 use std::time::Instant;
 
 use super::optimize::Optimizer;
 use super::pipeline::ReconOptions;
 use super::progress::{Progress, Silent};
+use super::reorder::Order;
 use super::visibility::Ranking;
 
-/// The MEFA depth after each carcase batch in the shallow starts.
-pub const SHALLOW_CARCASE_DEPTH: usize = 2;
-
-/// Most starts a reconstruction runs: every combination of the two choices.
+/// Most starts a reconstruction runs.
 pub const MAX_STARTS: usize = 4;
+
+/// The MEFA depths after each insertion batch of the two coarse-to-fine starts: shallow, and
+/// none (EFA). On the 37 inputs of the three CGAL suites, one start each, coarse to fine
+/// with depth 2 during insertion and the full depth only in the final pass was closer to
+/// the true surface than with the full depth throughout on 7 and farther on 3, and 1.1×
+/// faster (1.5× on a 100k sphere, at the same final energy).
+pub const COARSE_INSERTION_DEPTHS: [usize; 2] = [2, 1];
 
 /// What one start chooses; everything else is the user's options.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct StartPlan {
-    /// MEFA depth of the optimisation after each carcase batch.
-    pub carcase_depth: usize,
+    /// Insertion order.
+    pub order: Order,
+    /// MEFA depth of the optimisation after each insertion batch: the carcase's batches, or
+    /// in the coarse-to-fine order (which has no carcase) the completion's rounds. The final
+    /// optimisation always searches to the user's depth.
+    pub insertion_depth: usize,
     /// How the carcase and the completion rank visible faces of one kind.
     pub ranking: Ranking,
 }
 
-/// The first `opts.starts` plans: the options as given, then the shallow carcase, then the
-/// other ranking with each depth. A shallow start is left out where it would repeat a deep
-/// one (no MEFA, or MEFA no deeper than the shallow depth).
+impl StartPlan {
+    /// What decides the run: a depth beyond what the optimiser searches is the same run.
+    fn effective(&self, opts: &ReconOptions) -> (Order, usize, Ranking) {
+        let depth = match opts.optimizer {
+            Optimizer::None => 0,
+            Optimizer::Efa => 1,
+            Optimizer::Mefa => self.insertion_depth.min(opts.mefa_depth).max(1),
+        };
+        (self.order, depth, self.ranking)
+    }
+}
+
+/// The first `opts.starts` plans: the user's order and depth with their ranking, then with
+/// the other ranking, then coarse to fine with shallow flips during insertion, then with
+/// none. A plan that would repeat an earlier run is left out.
+///
+/// Chosen by running every candidate start alone on the 37 inputs of the three CGAL suites
+/// and reading off which start the energy would keep in each set (README, "Four starts"):
+/// against the thesis order at carcase depths 4 and 2 with both rankings, this set has one
+/// more input within AFSR's distance, a lower geometric mean distance, and 0.84 of the time.
 pub fn plans(opts: &ReconOptions) -> Vec<StartPlan> {
-    let shallow_differs =
-        opts.optimizer == Optimizer::Mefa && opts.mefa_depth > SHALLOW_CARCASE_DEPTH;
     let other = match opts.ranking {
         Ranking::Spread => Ranking::Distance,
         Ranking::Distance => Ranking::Spread,
     };
-    let mut plans = Vec::new();
-    for ranking in [opts.ranking, other] {
-        plans.push(StartPlan {
-            carcase_depth: opts.mefa_depth,
-            ranking,
-        });
-        if shallow_differs {
-            plans.push(StartPlan {
-                carcase_depth: SHALLOW_CARCASE_DEPTH,
-                ranking,
-            });
+    let user = |ranking| StartPlan {
+        order: opts.order,
+        insertion_depth: opts.mefa_depth,
+        ranking,
+    };
+    let coarse = |insertion_depth| StartPlan {
+        order: Order::Coarse,
+        insertion_depth,
+        ranking: opts.ranking,
+    };
+    let all = [user(opts.ranking), user(other)]
+        .into_iter()
+        .chain(COARSE_INSERTION_DEPTHS.map(coarse));
+    let mut plans: Vec<StartPlan> = Vec::new();
+    for plan in all {
+        if !plans
+            .iter()
+            .any(|p| p.effective(opts) == plan.effective(opts))
+        {
+            plans.push(plan);
         }
     }
     plans.truncate(opts.starts.clamp(1, MAX_STARTS));
@@ -91,52 +125,76 @@ pub fn run_all<T: Send>(
 mod tests {
     use super::*;
 
-    fn plan(carcase_depth: usize, ranking: Ranking) -> StartPlan {
+    fn plan(order: Order, insertion_depth: usize, ranking: Ranking) -> StartPlan {
         StartPlan {
-            carcase_depth,
+            order,
+            insertion_depth,
             ranking,
         }
     }
 
-    #[test]
-    fn plans_vary_depth_then_ranking_and_never_repeat() {
-        let opts = |starts, optimizer, mefa_depth, ranking| ReconOptions {
+    fn opts(starts: usize, order: Order, optimizer: Optimizer, depth: usize) -> ReconOptions {
+        ReconOptions {
             starts,
+            order,
             optimizer,
-            mefa_depth,
-            ranking,
+            mefa_depth: depth,
             ..ReconOptions::default()
-        };
+        }
+    }
+
+    #[test]
+    fn plans_vary_ranking_then_order_and_depth_and_never_repeat() {
+        use Order::{Coarse, Thesis};
         use Ranking::{Distance, Spread};
-        let all = plans(&opts(4, Optimizer::Mefa, 4, Spread));
+        let all = plans(&opts(4, Thesis, Optimizer::Mefa, 4));
         let want = [
-            plan(4, Spread),
-            plan(2, Spread),
-            plan(4, Distance),
-            plan(2, Distance),
+            plan(Thesis, 4, Spread),
+            plan(Thesis, 4, Distance),
+            plan(Coarse, 2, Spread),
+            plan(Coarse, 1, Spread),
         ];
         assert_eq!(all, want);
         for n in 1..=4 {
-            assert_eq!(plans(&opts(n, Optimizer::Mefa, 4, Spread)), want[..n]);
+            assert_eq!(plans(&opts(n, Thesis, Optimizer::Mefa, 4)), want[..n]);
         }
+        // The user's ranking leads, and the coarse starts take it.
+        let distance = ReconOptions {
+            ranking: Distance,
+            ..opts(4, Order::Random, Optimizer::Mefa, 3)
+        };
         assert_eq!(
-            plans(&opts(4, Optimizer::Mefa, 3, Distance)),
+            plans(&distance),
             [
-                plan(3, Distance),
-                plan(2, Distance),
-                plan(3, Spread),
-                plan(2, Spread)
+                plan(Order::Random, 3, Distance),
+                plan(Order::Random, 3, Spread),
+                plan(Coarse, 2, Distance),
+                plan(Coarse, 1, Distance)
             ]
         );
-        // Without a deeper search the shallow start would be the same run.
-        for (optimizer, depth) in [(Optimizer::Efa, 4), (Optimizer::Mefa, 2)] {
-            assert_eq!(
-                plans(&opts(4, optimizer, depth, Spread)),
-                [plan(depth, Spread), plan(depth, Distance)]
-            );
-        }
+        // A depth the optimiser does not reach repeats a run, and is left out.
         assert_eq!(
-            plans(&opts(9, Optimizer::Mefa, 4, Spread)).len(),
+            plans(&opts(4, Coarse, Optimizer::Mefa, 2)),
+            [
+                plan(Coarse, 2, Spread),
+                plan(Coarse, 2, Distance),
+                plan(Coarse, 1, Spread)
+            ]
+        );
+        assert_eq!(
+            plans(&opts(4, Coarse, Optimizer::Efa, 4)),
+            [plan(Coarse, 4, Spread), plan(Coarse, 4, Distance)]
+        );
+        assert_eq!(
+            plans(&opts(4, Thesis, Optimizer::Efa, 4)),
+            [
+                plan(Thesis, 4, Spread),
+                plan(Thesis, 4, Distance),
+                plan(Coarse, 2, Spread)
+            ]
+        );
+        assert_eq!(
+            plans(&opts(9, Thesis, Optimizer::Mefa, 4)).len(),
             MAX_STARTS
         );
     }
