@@ -173,26 +173,31 @@ mod tests {
             ]
         );
         // A depth the optimiser does not reach repeats a run, and is left out.
-        assert_eq!(
-            plans(&opts(4, Coarse, Optimizer::Mefa, 2)),
-            [
-                plan(Coarse, 2, Spread),
-                plan(Coarse, 2, Distance),
-                plan(Coarse, 1, Spread)
-            ]
-        );
-        assert_eq!(
-            plans(&opts(4, Coarse, Optimizer::Efa, 4)),
-            [plan(Coarse, 4, Spread), plan(Coarse, 4, Distance)]
-        );
-        assert_eq!(
-            plans(&opts(4, Thesis, Optimizer::Efa, 4)),
-            [
-                plan(Thesis, 4, Spread),
-                plan(Thesis, 4, Distance),
-                plan(Coarse, 2, Spread)
-            ]
-        );
+        let repeats: [(ReconOptions, &[StartPlan]); 3] = [
+            (
+                opts(4, Coarse, Optimizer::Mefa, 2),
+                &[
+                    plan(Coarse, 2, Spread),
+                    plan(Coarse, 2, Distance),
+                    plan(Coarse, 1, Spread),
+                ],
+            ),
+            (
+                opts(4, Coarse, Optimizer::Efa, 4),
+                &[plan(Coarse, 4, Spread), plan(Coarse, 4, Distance)],
+            ),
+            (
+                opts(4, Thesis, Optimizer::Efa, 4),
+                &[
+                    plan(Thesis, 4, Spread),
+                    plan(Thesis, 4, Distance),
+                    plan(Coarse, 2, Spread),
+                ],
+            ),
+        ];
+        for (o, want) in repeats {
+            assert_eq!(plans(&o), want);
+        }
         assert_eq!(
             plans(&opts(9, Thesis, Optimizer::Mefa, 4)).len(),
             MAX_STARTS
