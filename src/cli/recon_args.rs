@@ -16,7 +16,8 @@ use super::reconstruct::FlipArgs;
 #[derive(Args, Clone)]
 pub struct ReconOptArgs {
     /// Insertion order: thesis (v* = an end of the diameter, then by decreasing distance
-    /// from v*), input, random, or coarse (octree levels, coarse to fine, no carcase).
+    /// from v*), input, random, or coarse (octree levels, coarse to fine, no carcase, at most
+    /// 2 flips deep while inserting; its three starts take about half the default's time).
     #[arg(long, value_enum, default_value = "thesis")]
     pub order: OrderArg,
     /// Seed for --order random.

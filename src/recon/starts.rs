@@ -53,7 +53,9 @@ impl StartPlan {
 
 /// The first `opts.starts` plans: the user's order and depth with their ranking, then with
 /// the other ranking, then coarse to fine with shallow flips during insertion, then with
-/// none. A plan that would repeat an earlier run is left out.
+/// none. A plan that would repeat an earlier run is left out, so `--order coarse` runs three
+/// coarse starts (shallow with both rankings, then EFA), the fastest set of the measured
+/// ones within one input of the best.
 ///
 /// Chosen by running every candidate start alone on the 37 inputs of the three CGAL suites
 /// and reading off which start the energy would keep in each set (README, "Four starts"):
@@ -64,9 +66,14 @@ pub fn plans(opts: &ReconOptions) -> Vec<StartPlan> {
         Ranking::Spread => Ranking::Distance,
         Ranking::Distance => Ranking::Spread,
     };
+    // Coarse to fine inserts with shallow flips whoever asks for it (measured above).
+    let user_depth = match opts.order {
+        Order::Coarse => opts.mefa_depth.min(COARSE_INSERTION_DEPTHS[0]),
+        _ => opts.mefa_depth,
+    };
     let user = |ranking| StartPlan {
         order: opts.order,
-        insertion_depth: opts.mefa_depth,
+        insertion_depth: user_depth,
         ranking,
     };
     let coarse = |insertion_depth| StartPlan {
@@ -172,6 +179,15 @@ mod tests {
                 plan(Coarse, 1, Distance)
             ]
         );
+        // Coarse to fine asked for inserts shallow too, and its third start is a repeat.
+        assert_eq!(
+            plans(&opts(4, Coarse, Optimizer::Mefa, 4)),
+            [
+                plan(Coarse, 2, Spread),
+                plan(Coarse, 2, Distance),
+                plan(Coarse, 1, Spread)
+            ]
+        );
         // A depth the optimiser does not reach repeats a run, and is left out.
         let repeats: [(ReconOptions, &[StartPlan]); 3] = [
             (
@@ -184,7 +200,7 @@ mod tests {
             ),
             (
                 opts(4, Coarse, Optimizer::Efa, 4),
-                &[plan(Coarse, 4, Spread), plan(Coarse, 4, Distance)],
+                &[plan(Coarse, 2, Spread), plan(Coarse, 2, Distance)],
             ),
             (
                 opts(4, Thesis, Optimizer::Efa, 4),
