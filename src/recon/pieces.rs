@@ -67,8 +67,8 @@ impl Pieces {
     }
 
     /// The piece hanging on the edge of `h`: when no piece reaches both its ends, the
-    /// smaller of the largest pieces at each end (the first of two of one size). `None` when a piece has a face at both
-    /// ends (the edge separates nothing) or an end has none.
+    /// smaller of the largest pieces at each end (the first of two of one size). `None` when
+    /// a piece has a face at both ends (the edge separates nothing) or an end has none.
     pub fn hanging(&self, mesh: &Mesh, h: HalfEdgeId) -> Option<u32> {
         let (a, b) = (self.at(mesh, mesh.origin(h)), self.at(mesh, mesh.target(h)));
         if a.iter().any(|p| b.contains(p)) {
