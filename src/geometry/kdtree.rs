@@ -85,7 +85,9 @@ impl KdTree {
             .sum()
     }
 
-    /// The `k` nearest items to `q` as (squared distance, payload), nearest first.
+    /// The `k` nearest items to `q` as (squared distance, payload), nearest first, ties by
+    /// the smaller payload: the answer depends on the items only, never on the tree's shape,
+    /// so the answers of two trees merge into exactly the one tree's over both.
     pub fn nearest(&self, q: &Point, k: usize) -> Vec<(f64, u32)> {
         let mut best: Vec<(f64, u32)> = Vec::with_capacity(k + 1);
         if self.nodes.is_empty() || k == 0 {
@@ -103,11 +105,11 @@ impl KdTree {
                 continue;
             }
             if n.left == u32::MAX {
-                for (p, v) in &self.items[n.start as usize..n.end as usize] {
-                    let d = (p - q).norm_squared();
-                    if best.len() < k || d < best[best.len() - 1].0 {
-                        let at = best.partition_point(|b| b.0 <= d);
-                        best.insert(at, (d, *v));
+                for &(p, v) in &self.items[n.start as usize..n.end as usize] {
+                    let item = ((p - q).norm_squared(), v);
+                    if best.len() < k || nearer(item, best[best.len() - 1]) {
+                        let at = best.partition_point(|&b| nearer(b, item));
+                        best.insert(at, item);
                         best.truncate(k);
                     }
                 }
@@ -155,10 +157,24 @@ impl KdTree {
     }
 }
 
+/// Whether `a` comes before `b` among nearest items: nearer, or as near with a smaller payload.
+pub fn nearer(a: (f64, u32), b: (f64, u32)) -> bool {
+    a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).is_lt()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use rand::{Rng, SeedableRng};
+
+    fn brute_nearest(pts: &[Point], q: &Point, k: usize) -> Vec<(f64, u32)> {
+        let mut all: Vec<(f64, u32)> = (0..pts.len() as u32)
+            .map(|i| ((pts[i as usize] - q).norm_squared(), i))
+            .collect();
+        all.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        all.truncate(k);
+        all
+    }
 
     #[test]
     fn matches_brute_force_including_flat_data() {
@@ -175,13 +191,7 @@ mod tests {
         let tree = KdTree::over(&pts);
         for _ in 0..200 {
             let q = Point::new(rng.gen(), rng.gen(), rng.gen());
-            let got = tree.nearest(&q, 5);
-            let mut all: Vec<f64> = pts.iter().map(|p| (p - q).norm_squared()).collect();
-            all.sort_by(f64::total_cmp);
-            assert_eq!(
-                got.iter().map(|g| g.0).collect::<Vec<_>>(),
-                all[..5].to_vec()
-            );
+            assert_eq!(tree.nearest(&q, 5), brute_nearest(&pts, &q, 5));
             let r = 0.05;
             let mut near = tree.within(&q, r);
             near.sort_unstable();
@@ -189,6 +199,30 @@ mod tests {
                 .filter(|&i| (pts[i as usize] - q).norm() <= r)
                 .collect();
             assert_eq!(near, brute);
+        }
+    }
+
+    #[test]
+    fn ties_go_to_the_smaller_payload_whatever_the_tree() {
+        // A grid queried at cell centres: eight points at every distance.
+        let grid: Vec<Point> = (0..1000)
+            .map(|i| {
+                Point::new(
+                    f64::from(i % 10),
+                    f64::from(i / 10 % 10),
+                    f64::from(i / 100),
+                )
+            })
+            .collect();
+        // The same items in another order make another tree.
+        let mut shuffled: Vec<(Point, u32)> = grid.iter().copied().zip(0..).collect();
+        shuffled.reverse();
+        let (tree, other) = (KdTree::over(&grid), KdTree::new(shuffled));
+        for i in 0..100 {
+            let q = grid[i * 7 % 1000] + nalgebra::Vector3::repeat(0.5);
+            let want = brute_nearest(&grid, &q, 6);
+            assert_eq!(tree.nearest(&q, 6), want);
+            assert_eq!(other.nearest(&q, 6), want);
         }
     }
 }

@@ -6,15 +6,17 @@
 //! it would settle for a face whose triangle does not contain the point's foot, a closer
 //! face that does is preferred (beyond the thesis; see [`squarely_closer`]). Rounds:
 //! all waiting points search in parallel against the frozen mesh, then are applied in order;
-//! the mesh is optimised after each round.
+//! the mesh is optimised after each round. A round rebuilds nothing over the whole mesh
+//! unless much of it changed (the oracle's snapshot when stale, the vertex tree when it
+//! doubled), so a repair pass's small rounds cost what their points cost.
 
 use rayon::prelude::*;
 
-use crate::geometry::kdtree::KdTree;
 use crate::geometry::Point;
 use crate::mesh::Mesh;
 
 use super::insert::apply_round;
+use super::mesh_vertices::MeshVertices;
 use super::optimize::{optimize, FlipSession, OptimizeSettings};
 use super::oracle::ContactOracle;
 use super::progress::Progress;
@@ -24,20 +26,11 @@ use super::ReconError;
 /// Vertices whose stars the widened search looks at.
 const WIDE_STARS: usize = 12;
 
-fn inserted_vertices(mesh: &Mesh, pos: &[Point]) -> KdTree {
-    KdTree::new(
-        (0..mesh.n_vertices() as u32)
-            .filter(|&v| !mesh.is_isolated(v))
-            .map(|v| (pos[v as usize], v))
-            .collect(),
-    )
-}
-
 fn find_site(
     mesh: &Mesh,
     pos: &[Point],
     oracle: &ContactOracle,
-    tree: &KdTree,
+    tree: &MeshVertices,
     p: u32,
     ranking: Ranking,
 ) -> Option<Placement> {
@@ -133,12 +126,12 @@ pub fn complete(
     let mut rounds = 0;
     let mut placed_total = 0u64;
     let mut waiting: Vec<u32> = Vec::new();
+    let mut tree = MeshVertices::new(mesh, pos);
     for (g, group) in groups.into_iter().enumerate() {
         waiting.extend(group);
         while !waiting.is_empty() {
             rounds += 1;
-            oracle.refresh(mesh, pos)?;
-            let tree = inserted_vertices(mesh, pos);
+            oracle.refresh_if_stale(mesh, pos)?;
             let frozen: &Mesh = mesh;
             let frozen_oracle: &ContactOracle = oracle;
             let found: Vec<(u32, Option<Placement>)> = waiting
@@ -164,6 +157,7 @@ pub fn complete(
                 break; // the next, finer group may open the way
             }
             placed_total += result.placed.len() as u64;
+            tree.add(pos, &result.placed);
             optimize(mesh, pos, oracle, settings, Some(result.dirty_edges), flips)
                 .map_err(ReconError::from)?;
             // Points that found nothing may see a face once their neighbours are in.

@@ -6,6 +6,7 @@ mod completion;
 mod error;
 mod insert;
 pub mod merge;
+mod mesh_vertices;
 pub mod optimize;
 pub mod oracle;
 mod overlay;

@@ -12,6 +12,10 @@ use crate::mesh::{FaceId, Mesh};
 
 use super::overlay::Overlay;
 
+/// Overlay entries a query may scan for the cost of rebuilding the snapshot for one face
+/// (an Embree build and the overlay's grid sizing, against a pass over packed boxes).
+const SCANS_PER_REBUILT_FACE: u64 = 16;
+
 /// Exact "is this triangle free" queries against a mesh under edit.
 pub struct ContactOracle {
     snapshot: MeshIndex,
@@ -36,16 +40,19 @@ impl ContactOracle {
         Ok(())
     }
 
-    /// Refreshes once the overlay holds more than about √(F log F) of the F faces (at
-    /// least 1,024). A rebuild costs O(F log F); between rebuilds, a query with a large box
-    /// (the carcase's needles from v*) scans every changed face. With T changed faces
-    /// allowed, each change pays F log F / T for rebuilds and about T / 2 per large query,
-    /// and the sum is least for T ∝ √(F log F). Measured on a 100k sphere, the carcase
-    /// took 44 s with T = F/8, 36 s with T = F/64, and 41 s with T = F/256.
+    /// Refreshes once the overlay has cost the queries about what a rebuild costs, or holds
+    /// a quarter of the faces. A rebuild costs O(F) for F faces; between rebuilds, a query
+    /// whose box is too big for the overlay's grid (the carcase's needles from v*) scans
+    /// every changed face, and every query checks the changed faces too big for the grid.
+    /// Rebuilding when that scanning reaches the rebuild's cost (ski rental) spends at most
+    /// twice the better of the two. Local work, as in the coarse order and in repair, scans
+    /// almost nothing, so it rebuilds only when the snapshot is a quarter stale; a fixed
+    /// allowance of √(F log F) changed faces had rebuilt a 300k sphere's 600k faces
+    /// every 5k changes, a quarter of its run.
     pub fn refresh_if_stale(&mut self, mesh: &Mesh, pos: &[Point]) -> Result<(), KernelError> {
-        let f = mesh.n_faces().max(2) as f64;
-        let allowed = (1.5 * (f * f.log2()).sqrt()).max(1024.0);
-        if self.overlay.len() as f64 > allowed {
+        let f = mesh.n_faces() as u64;
+        if self.overlay.scanned() > SCANS_PER_REBUILT_FACE * f || self.overlay.len() as u64 > f / 4
+        {
             self.refresh(mesh, pos)?;
         }
         Ok(())
@@ -80,7 +87,7 @@ impl ContactOracle {
             }
         }
         out.truncate(keep);
-        out.extend(self.overlay.ids());
+        self.overlay.ids_in(lo, hi, out);
     }
 
     /// Whether triangle `tri` (vertex ids into `pos`) meets no face of the mesh except by

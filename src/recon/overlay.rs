@@ -3,10 +3,11 @@
 //!
 //! The carcase is full of needles (v*, a, p) from v* across the whole surface, whose boxes
 //! span thousands of cells: such a face is not gridded but checked by every query, and such
-//! a query checks every changed face (up to n/8 of them). That scan is a pass over packed
-//! boxes, with no sorting and no hashing, since a third of the carcase's queries make it.
+//! a query checks every changed face. The overlay counts the faces such scans visit, so the
+//! oracle can rebuild its snapshot once they have cost about as much as a rebuild.
 
 use std::collections::HashMap;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use crate::geometry::Point;
 use crate::kernel::Triangle;
@@ -41,6 +42,8 @@ pub(super) struct Overlay {
     slot: Vec<u32>,
     /// Face ids of the entries without cells.
     big: Vec<FaceId>,
+    /// Entries visited outside the grid (scans, and the big entries every query checks).
+    scanned: AtomicU64,
 }
 
 impl Overlay {
@@ -56,16 +59,23 @@ impl Overlay {
             entries: Vec::new(),
             slot: Vec::new(),
             big: Vec::new(),
+            scanned: AtomicU64::new(0),
+        }
+    }
+
+    /// Entries the queries so far visited outside the grid: the work a fresh snapshot saves.
+    pub(super) fn scanned(&self) -> u64 {
+        self.scanned.load(Ordering::Relaxed)
+    }
+
+    fn count_scan(&self, entries: usize) {
+        if entries > 0 {
+            self.scanned.fetch_add(entries as u64, Ordering::Relaxed);
         }
     }
 
     pub(super) fn len(&self) -> usize {
         self.entries.len()
-    }
-
-    /// The ids of all faces in the overlay.
-    pub(super) fn ids(&self) -> impl Iterator<Item = FaceId> + '_ {
-        self.entries.iter().map(|e| e.id)
     }
 
     fn entry(&self, id: FaceId) -> Option<&Entry> {
@@ -139,14 +149,30 @@ impl Overlay {
     /// `ignore`.
     pub(super) fn candidates(&self, t: &Triangle, ignore: &[FaceId]) -> Vec<(FaceId, Triangle)> {
         let (lo, hi) = t.bounding_box();
-        let keep = |e: &Entry| e.overlaps(&lo, &hi) && !ignore.contains(&e.id);
-        let Some(r) = self.range(&lo, &hi) else {
-            return self
-                .entries
+        let mut out = Vec::new();
+        self.for_overlapping(&lo, &hi, |e| {
+            if !ignore.contains(&e.id) {
+                out.push((e.id, e.tri));
+            }
+        });
+        out
+    }
+
+    /// Appends the ids of the changed faces whose boxes overlap `lo..hi`.
+    pub(super) fn ids_in(&self, lo: &Point, hi: &Point, out: &mut Vec<FaceId>) {
+        self.for_overlapping(lo, hi, |e| out.push(e.id));
+    }
+
+    /// Calls `f` on each entry whose box overlaps `lo..hi`: those the grid holds in its
+    /// cells and those too big for it, or, for a box too big for the grid, all entries.
+    fn for_overlapping(&self, lo: &Point, hi: &Point, f: impl FnMut(&Entry)) {
+        let Some(r) = self.range(lo, hi) else {
+            self.count_scan(self.entries.len());
+            self.entries
                 .iter()
-                .filter(|e| keep(e))
-                .map(|e| (e.id, e.tri))
-                .collect();
+                .filter(|e| e.overlaps(lo, hi))
+                .for_each(f);
+            return;
         };
         let mut ids: Vec<FaceId> = Vec::new();
         Self::for_cells(&r, |k| {
@@ -156,12 +182,12 @@ impl Overlay {
         });
         ids.sort_unstable();
         ids.dedup();
+        self.count_scan(self.big.len());
         ids.extend(&self.big);
         ids.into_iter()
-            .filter_map(|f| self.entry(f))
-            .filter(|e| keep(e))
-            .map(|e| (e.id, e.tri))
-            .collect()
+            .filter_map(|id| self.entry(id))
+            .filter(|e| e.overlaps(lo, hi))
+            .for_each(f);
     }
 }
 
@@ -261,8 +287,15 @@ mod tests {
                 .collect();
             want.sort_unstable();
             assert_eq!(got, want, "step {step}");
+            let mut near = Vec::new();
+            grid.ids_in(&lo, &hi, &mut near);
+            near.retain(|f| !ignore.contains(f));
+            near.sort_unstable();
+            assert_eq!(near, want, "step {step}");
         }
-        let mut ids: Vec<u32> = grid.ids().collect();
+        let mut ids = Vec::new();
+        let all = Point::new(f64::INFINITY, f64::INFINITY, f64::INFINITY);
+        grid.ids_in(&(-all), &all, &mut ids);
         ids.sort_unstable();
         assert_eq!(ids, live.keys().copied().collect::<Vec<_>>());
     }
