@@ -36,9 +36,10 @@ impl MeshVertices {
         }
     }
 
-    /// Records that the points `placed` became vertices. Once more have been added than the
-    /// base tree holds, the base is rebuilt over all, so that each vertex is in O(log n)
-    /// rebuilds in all.
+    /// Records that the points `placed` became vertices. Each call rebuilds only the tree of
+    /// the vertices added since the base was built, and the base once those outnumber it:
+    /// never more than one tree over the whole mesh, and in a large mesh taking back a few
+    /// points (repair), a tree over those few.
     pub fn add(&mut self, pos: &[Point], placed: &[u32]) {
         self.added
             .extend(placed.iter().map(|&v| (pos[v as usize], v)));

@@ -15,8 +15,8 @@ use crate::mesh::{FaceId, HalfEdgeId, Mesh};
 
 use super::oracle::{Blocker, ContactOracle};
 
-/// Where a point goes.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Where a point goes. Ordered only to break ties between sites of equal rank.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Site {
     /// 1→3 split of a face.
     Face(FaceId),
@@ -53,7 +53,10 @@ pub enum Ranking {
 }
 
 impl Placement {
-    /// Orders placements: kind first, then by `ranking`.
+    /// Orders placements: kind first, then by `ranking`, then by site. The last makes the
+    /// choice a function of the mesh alone, not of the order the candidate faces came in
+    /// (which follows the contact oracle's index): a point on an edge ties exactly between
+    /// the edge's two faces, and slice stacks and flat regions are full of such points.
     pub fn order(&self, other: &Placement, ranking: Ranking) -> std::cmp::Ordering {
         let key = |p: &Placement| match ranking {
             Ranking::Distance => p.distance,
@@ -62,6 +65,7 @@ impl Placement {
         self.kind
             .cmp(&other.kind)
             .then_with(|| key(self).total_cmp(&key(other)))
+            .then_with(|| self.site.cmp(&other.site))
     }
 
     /// Whether this placement is strictly better than `other`.
@@ -151,8 +155,8 @@ fn placement(mesh: &Mesh, pos: &[Point], f: FaceId, p: u32, max_kind: u8) -> Opt
     })
 }
 
-/// The sites of `p` in `faces` of kind at most `max_kind`, best first (kind, then
-/// `ranking`; ties keep the order of `faces`), not yet checked for being free.
+/// The sites of `p` in `faces` of kind at most `max_kind`, best first ([`Placement::order`]),
+/// not yet checked for being free.
 pub fn ranked_sites(
     mesh: &Mesh,
     pos: &[Point],
