@@ -61,7 +61,7 @@ fn find_site(
     // Faces by distance: all within r, r growing; only faces of the current mesh count.
     let mut r = 2.0 * d2.sqrt().max(f64::MIN_POSITIVE);
     for _ in 0..4 {
-        let cands = faces_within(mesh, oracle, pp, r);
+        let cands = faces_within(mesh, pos, oracle, pp, r);
         if let Some(pl) = search.best_among(cands, 3, ranking) {
             return Some(pl);
         }
@@ -94,18 +94,28 @@ fn squarely_closer(
     found: &Placement,
     ranking: Ranking,
 ) -> Option<Placement> {
-    let cands = faces_within(mesh, oracle, &pos[p as usize], found.distance);
+    let cands = faces_within(mesh, pos, oracle, &pos[p as usize], found.distance);
     let mut sites = ranked_sites(mesh, pos, cands, p, 1, ranking);
     sites.retain(|s| s.distance < found.distance);
     search.first_free(&sites)
 }
 
-/// The faces of the current mesh whose boxes meet the cube of half-side `r` about `p`.
-fn faces_within(mesh: &Mesh, oracle: &ContactOracle, p: &Point, r: f64) -> Vec<u32> {
+/// The faces of the current mesh whose boxes meet the cube of half-side `r` about `p`, by
+/// id: exactly those, whatever the oracle's index returns beyond them and in whatever
+/// order, so that the choice among them is the mesh's alone.
+fn faces_within(mesh: &Mesh, pos: &[Point], oracle: &ContactOracle, p: &Point, r: f64) -> Vec<u32> {
     let d = nalgebra::Vector3::repeat(r);
+    let (lo, hi) = (p - d, p + d);
     let mut cands = Vec::new();
-    oracle.faces_near(&(p - d), &(p + d), &mut cands);
-    cands.retain(|&f| (f as usize) < mesh.n_faces());
+    oracle.faces_near(&lo, &hi, &mut cands);
+    cands.retain(|&f| {
+        (f as usize) < mesh.n_faces() && {
+            let [a, b, c] = mesh.face(f).map(|v| pos[v as usize]);
+            (0..3).all(|k| a[k].min(b[k]).min(c[k]) <= hi[k] && a[k].max(b[k]).max(c[k]) >= lo[k])
+        }
+    });
+    cands.sort_unstable();
+    cands.dedup();
     cands
 }
 

@@ -65,7 +65,6 @@ impl Placement {
         self.kind
             .cmp(&other.kind)
             .then_with(|| key(self).total_cmp(&key(other)))
-            .then_with(|| self.site.cmp(&other.site))
     }
 
     /// Whether this placement is strictly better than `other`.
