@@ -13,6 +13,7 @@
 use rayon::prelude::*;
 
 use crate::geometry::Point;
+use crate::kernel::Triangle;
 use crate::mesh::Mesh;
 
 use super::insert::apply_round;
@@ -110,8 +111,8 @@ fn faces_within(mesh: &Mesh, pos: &[Point], oracle: &ContactOracle, p: &Point, r
     oracle.faces_near(&lo, &hi, &mut cands);
     cands.retain(|&f| {
         (f as usize) < mesh.n_faces() && {
-            let [a, b, c] = mesh.face(f).map(|v| pos[v as usize]);
-            (0..3).all(|k| a[k].min(b[k]).min(c[k]) <= hi[k] && a[k].max(b[k]).max(c[k]) >= lo[k])
+            let (a, b) = Triangle::from_ids(pos, mesh.face(f)).bounding_box();
+            (0..3).all(|k| a[k] <= hi[k] && b[k] >= lo[k])
         }
     });
     cands.sort_unstable();
