@@ -6,6 +6,7 @@ mod ffi;
 mod index;
 mod openmesh;
 mod predicates;
+mod separation;
 
 pub use baselines::{baseline, Baseline, BaselineOutput};
 pub use index::MeshIndex;

@@ -3,6 +3,7 @@
 
 use super::ffi::bridge;
 use super::p3;
+use super::separation::Separation;
 use crate::geometry::Point;
 
 /// The sign of the orientation of four points.
@@ -77,16 +78,31 @@ pub fn segment_meets_triangle(a: &Point, b: &Point, t: &Triangle) -> bool {
 /// Whether `t` and `f` meet anywhere except the vertices and edge they share by id. A
 /// degenerate (collinear) triangle always counts as meeting: it is never a valid face.
 pub fn triangles_meet_improperly(t: &Triangle, f: &Triangle) -> bool {
+    !Separation::for_triangle(t).plainly_proper(t, f) && exact_meet_improperly(t, f)
+}
+
+/// [`triangles_meet_improperly`] by CGAL alone, without the float filter.
+pub(super) fn exact_meet_improperly(t: &Triangle, f: &Triangle) -> bool {
     bridge::triangles_meet_improperly(&t.raw(), &f.raw()).unwrap_or(true)
 }
 
-/// The index of the first of `candidates` that `t` meets improperly, in one FFI call.
+/// The index of the first of `candidates` that `t` meets improperly. The candidates that
+/// plainly meet `t` properly are set aside in floats; the rest go to CGAL in one FFI call.
 pub fn first_improper_contact(t: &Triangle, candidates: &[Triangle]) -> Option<usize> {
-    let raw: Vec<bridge::Tri> = candidates.iter().map(Triangle::raw).collect();
+    let separation = Separation::for_triangle(t);
+    let (index, raw): (Vec<usize>, Vec<bridge::Tri>) = candidates
+        .iter()
+        .enumerate()
+        .filter(|(_, f)| !separation.plainly_proper(t, f))
+        .map(|(i, f)| (i, f.raw()))
+        .unzip();
+    if raw.is_empty() {
+        return None;
+    }
     match bridge::first_improper_contact(&t.raw(), &raw) {
-        Ok(i) if i >= 0 => Some(i as usize),
+        Ok(i) if i >= 0 => Some(index[i as usize]),
         Ok(_) => None,
-        Err(_) => Some(0),
+        Err(_) => Some(index[0]),
     }
 }
 
