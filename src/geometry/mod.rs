@@ -34,3 +34,4 @@ pub fn bounding_box(points: &[Point]) -> Option<(Point, Point)> {
 
 pub mod criteria;
 pub mod kdtree;
+pub mod morton;

@@ -21,6 +21,7 @@
 use rayon::prelude::*;
 
 use crate::geometry::criteria::{DeltaMemo, FlipCriterion};
+use crate::geometry::morton::MortonKeys;
 use crate::geometry::Point;
 use crate::mesh::{HalfEdgeId, Mesh};
 
@@ -75,6 +76,10 @@ pub struct OptimizeSettings<'a> {
 
 /// MEFA passes over fewer edges than this search sequentially on the live mesh.
 const PARALLEL_MEFA: usize = 1024;
+
+/// EFA rounds over this many edges or more evaluate them in space order (sorting costs
+/// more than it saves on the few edges around one insertion batch).
+const SPACE_ORDER: usize = 1024;
 
 /// The two triangles a flip makes.
 type FlipTriangles = ([u32; 3], [u32; 3]);
@@ -184,6 +189,10 @@ fn efa(
         seen.extend_from_slice(&todo);
         stats.rounds += 1;
         stats.tried += todo.len() as u64;
+        if todo.len() >= SPACE_ORDER {
+            // Evaluated in space order for the caches; applied by gain, ties by endpoints.
+            in_space_order(&mut todo, pos);
+        }
         let frozen: &Mesh = mesh;
         let frozen_oracle: &ContactOracle = oracle;
         let mut cands: Vec<(f64, (u32, u32), FlipTriangles)> = todo
@@ -199,7 +208,7 @@ fn efa(
             .filter(|&(_, h, _)| legal_in_snapshot(frozen, pos, frozen_oracle, h))
             .map(|(d, h, key)| (d, key, frozen.flip_result(h)))
             .collect();
-        cands.sort_by(|x, y| x.0.total_cmp(&y.0));
+        cands.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
         let mut next = Vec::new();
         for (_, (a, b), checked) in cands {
             let Some(h) = mesh.halfedge(a, b) else {
@@ -268,7 +277,10 @@ fn mefa_pass(
             .filter_map(|&e| best_from(mesh, memo, e))
             .collect()
     } else {
+        // Searched in space order, so neighbouring searches share the memo and the mesh in
+        // cache; what is found does not depend on the order (it is sorted below).
         let frozen: &Mesh = mesh;
+        in_space_order(&mut edges, pos);
         edges
             .par_iter()
             .with_min_len(PARALLEL_MEFA / 4)
@@ -285,6 +297,16 @@ fn mefa_pass(
         replay(mesh, pos, oracle, settings, &sequence, stats, &mut changed);
     }
     changed
+}
+
+/// Sorts `edges` by the Morton keys of their first ends.
+fn in_space_order(edges: &mut [(u32, u32)], pos: &[Point]) {
+    let ends: Vec<Point> = edges.iter().map(|&(a, _)| pos[a as usize]).collect();
+    let Some((lo, hi)) = crate::geometry::bounding_box(&ends) else {
+        return;
+    };
+    let keys = MortonKeys::new(lo, hi);
+    edges.sort_by_cached_key(|&(a, b)| (keys.key(&pos[a as usize]), a, b));
 }
 
 /// Applies `sequence` (edges by endpoints) to the live mesh if it is still flippable, still
