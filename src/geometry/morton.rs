@@ -36,6 +36,19 @@ impl MortonKeys {
     }
 }
 
+/// The permutation that sorts `ids` by the Morton keys of their points `pos[id]` within
+/// the points' bounding box (ties by position in `ids`).
+pub fn space_order(pos: &[Point], ids: impl ExactSizeIterator<Item = u32> + Clone) -> Vec<usize> {
+    let points: Vec<Point> = ids.clone().map(|i| pos[i as usize]).collect();
+    let Some((lo, hi)) = super::bounding_box(&points) else {
+        return Vec::new();
+    };
+    let keys = MortonKeys::new(lo, hi);
+    let mut order: Vec<usize> = (0..points.len()).collect();
+    order.sort_by_cached_key(|&i| (keys.key(&points[i]), i));
+    order
+}
+
 /// The low 21 bits of `x`, two zero bits after each.
 fn spread(x: u64) -> u64 {
     let mut x = x & 0x1f_ffff;
@@ -57,6 +70,25 @@ mod tests {
             assert_eq!(spread(1 << bit), 1 << (3 * bit));
         }
         assert_eq!(spread(u64::MAX), 0x1249_2492_4924_9249);
+    }
+
+    #[test]
+    fn space_order_sorts_by_key() {
+        let pos: Vec<Point> = (0..50)
+            .map(|i| Point::new(f64::from(i * 37 % 50), f64::from(i * 11 % 7), 0.5))
+            .collect();
+        let ids = [7u32, 3, 44, 12, 3, 29, 0];
+        let order = space_order(&pos, ids.iter().copied());
+        // The box of the points of `ids`: x from 0 to 44, y from 0 to 6.
+        let keys = MortonKeys::new(Point::new(0.0, 0.0, 0.5), Point::new(44.0, 6.0, 0.5));
+        let mut sorted = order.clone();
+        sorted.sort_unstable();
+        assert_eq!(sorted, (0..ids.len()).collect::<Vec<_>>());
+        for w in order.windows(2) {
+            let key = |i: usize| keys.key(&pos[ids[i] as usize]);
+            assert!((key(w[0]), w[0]) < (key(w[1]), w[1]));
+        }
+        assert!(space_order(&pos, std::iter::empty()).is_empty());
     }
 
     #[test]

@@ -12,6 +12,7 @@
 
 use rayon::prelude::*;
 
+use crate::geometry::morton::space_order;
 use crate::geometry::Point;
 use crate::kernel::Triangle;
 use crate::mesh::Mesh;
@@ -145,10 +146,22 @@ pub fn complete(
             oracle.refresh_if_stale(mesh, pos)?;
             let frozen: &Mesh = mesh;
             let frozen_oracle: &ContactOracle = oracle;
-            let found: Vec<(u32, Option<Placement>)> = waiting
-                .par_iter()
-                .map(|&p| (p, find_site(frozen, pos, frozen_oracle, &tree, p, ranking)))
-                .collect();
+            // Searched in space order, for the caches; applied in the order given.
+            let mut found: Vec<(usize, u32, Option<Placement>)> =
+                space_order(pos, waiting.iter().copied())
+                    .into_par_iter()
+                    .map(|i| {
+                        let p = waiting[i];
+                        (
+                            i,
+                            p,
+                            find_site(frozen, pos, frozen_oracle, &tree, p, ranking),
+                        )
+                    })
+                    .collect();
+            found.sort_unstable_by_key(|f| f.0);
+            let found: Vec<(u32, Option<Placement>)> =
+                found.into_iter().map(|(_, p, pl)| (p, pl)).collect();
             let nowhere: Vec<u32> = found
                 .iter()
                 .filter(|f| f.1.is_none())

@@ -21,7 +21,7 @@
 use rayon::prelude::*;
 
 use crate::geometry::criteria::{DeltaMemo, FlipCriterion};
-use crate::geometry::morton::MortonKeys;
+use crate::geometry::morton::space_order;
 use crate::geometry::Point;
 use crate::mesh::{HalfEdgeId, Mesh};
 
@@ -300,13 +300,9 @@ fn mefa_pass(
 }
 
 /// Sorts `edges` by the Morton keys of their first ends.
-fn in_space_order(edges: &mut [(u32, u32)], pos: &[Point]) {
-    let ends: Vec<Point> = edges.iter().map(|&(a, _)| pos[a as usize]).collect();
-    let Some((lo, hi)) = crate::geometry::bounding_box(&ends) else {
-        return;
-    };
-    let keys = MortonKeys::new(lo, hi);
-    edges.sort_by_cached_key(|&(a, b)| (keys.key(&pos[a as usize]), a, b));
+fn in_space_order(edges: &mut Vec<(u32, u32)>, pos: &[Point]) {
+    let order = space_order(pos, edges.iter().map(|&(a, _)| a));
+    *edges = order.into_iter().map(|i| edges[i]).collect();
 }
 
 /// Applies `sequence` (edges by endpoints) to the live mesh if it is still flippable, still
