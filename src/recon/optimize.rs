@@ -430,11 +430,16 @@ impl Search<'_> {
                 }
             }
         }
-        if !mesh.can_flip(h) {
+        // A last flip needs the (costly) existence walk only if it would win; its delta is
+        // defined, and no use, even when the flip is not possible.
+        if !last && !mesh.can_flip(h) {
             return;
         }
         let key = (mesh.origin(h), mesh.target(h));
         let total = total + criterion.flip_delta_memo(mesh, pos, h, self.memo);
+        if last && !(total < self.best.0 && mesh.can_flip(h)) {
+            return;
+        }
         self.path.push(key);
         if total < self.best.0 {
             self.best = (total, self.path.clone());
