@@ -1,5 +1,6 @@
-//! Kernel micro-benchmarks (issue 2): exact predicate calls per second, and Embree segment
-//! queries per second against a brute-force loop over all faces of a 112,500-face mesh.
+//! Kernel micro-benchmarks (issue 2): exact predicate calls per second, Embree segment
+//! queries per second against a brute-force loop over all faces of a 112,500-face mesh, and
+//! the contact oracle's triangle queries (a face among its neighbours, a needle).
 //!
 //!     cargo bench --bench kernel
 //!
@@ -196,6 +197,23 @@ fn summary() {
         let (p, q) = &fx.segments[i % n];
         black_box(boxed_brute_hits(&fx.triangles, p, q));
     });
+    // The contact oracle's two kinds of query: a face against the rest (its neighbours
+    // share corners), and a carcase needle from a vertex to a far one and its neighbour.
+    let faces: Vec<[u32; 3]> = fx.triangles.iter().map(|t| t.ids).collect();
+    let local = rate(10 * BATCH, |i| {
+        let f = (i * 7919) % faces.len();
+        black_box(fx.index.triangle_is_free(faces[f], &[f as u32]));
+    });
+    let needles: Vec<[u32; 3]> = (0..BATCH)
+        .map(|i| {
+            let [a, b, _] = faces[(i * 7919) % faces.len()];
+            let [_, _, c] = faces[(i * 104_729 + faces.len() / 2) % faces.len()];
+            [c, a, b]
+        })
+        .collect();
+    let needle = rate(BATCH, |i| {
+        black_box(fx.index.triangle_is_free(needles[i], &[]));
+    });
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     let quads: Vec<[Point; 4]> = (0..BATCH)
         .map(|_| [(); 4].map(|_| random_point(&mut rng)))
@@ -229,6 +247,14 @@ fn summary() {
     println!(
         "  segment_is_free (Embree + exact)  {:>12.0} queries/s",
         free
+    );
+    println!(
+        "  triangle_is_free, a face          {:>12.0} queries/s",
+        local
+    );
+    println!(
+        "  triangle_is_free, a needle        {:>12.0} queries/s",
+        needle
     );
     println!(
         "  brute force, exact on all faces   {:>12.1} queries/s",

@@ -1,7 +1,8 @@
 // An Embree 3 BVH over a triangle mesh, for finding the faces a segment or a new triangle
 // may touch. Embree works in float and its robust mode is not watertight, so the box query
-// is deliberately conservative (enlarged sphere around the box) and every answer is only a
-// candidate: the exact predicates in predicates.cpp decide.
+// is deliberately conservative (an enlarged sphere around the box, whose leaves' faces are
+// then kept by their float boxes, rounded outwards) and every answer is only a candidate:
+// the exact predicates in predicates.cpp decide.
 #include <embree3/rtcore.h>
 
 #include <algorithm>
@@ -39,10 +40,25 @@ void collect_hit(const RTCFilterFunctionNArguments* args) {
   }
 }
 
+// A box query: the faces in the sphere's leaves, kept only if their boxes meet the query
+// box (both rounded outwards, so no face whose exact box meets it is dropped).
+struct BoxQuery {
+  const float* boxes;  // per face: lo x y z, hi x y z
+  float lo[3], hi[3];
+  std::vector<uint32_t>* hits;
+};
+
 bool collect_prim(RTCPointQueryFunctionArguments* args) {
-  static_cast<std::vector<uint32_t>*>(args->userPtr)->push_back(args->primID);
+  auto* q = static_cast<BoxQuery*>(args->userPtr);
+  const float* b = q->boxes + 6 * static_cast<size_t>(args->primID);
+  for (int k = 0; k < 3; ++k)
+    if (b[k] > q->hi[k] || b[3 + k] < q->lo[k]) return false;
+  q->hits->push_back(args->primID);
   return false;
 }
+
+float down(double x) { return std::nextafter(static_cast<float>(x), -INFINITY); }
+float up(double x) { return std::nextafter(static_cast<float>(x), INFINITY); }
 
 }  // namespace
 
@@ -86,6 +102,21 @@ struct MeshIndex::Impl {
       auto* ib = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
           geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), n_faces_));
       std::copy(faces.begin(), faces.end(), ib);
+      // Each face's box, centred like the vertices, rounded outwards to float.
+      boxes_.resize(6 * n_faces_);
+      for (size_t f = 0; f < n_faces_; ++f) {
+        for (int k = 0; k < 3; ++k) {
+          double lo = INFINITY, hi = -INFINITY;
+          for (int i = 0; i < 3; ++i) {
+            const P3& p = vertices[faces[3 * f + i]];
+            const double c = (k == 0 ? p.x : k == 1 ? p.y : p.z) - centre_[k];
+            lo = std::min(lo, c);
+            hi = std::max(hi, c);
+          }
+          boxes_[6 * f + k] = down(lo);
+          boxes_[6 * f + 3 + k] = up(hi);
+        }
+      }
       rtcSetGeometryIntersectFilterFunction(geom, collect_hit);
       rtcCommitGeometry(geom);
       rtcAttachGeometry(scene_, geom);
@@ -114,7 +145,17 @@ struct MeshIndex::Impl {
     RTCPointQueryContext ctx;
     rtcInitPointQueryContext(&ctx);
     std::vector<uint32_t> hits;
-    rtcPointQuery(scene_, &q, &ctx, collect_prim, &hits);
+    // The box grown by more than the caller's own slack (index.rs: 1e-9 of its diagonal)
+    // and the centring's rounding, then rounded outwards: every face the caller's exact
+    // box test would keep passes.
+    BoxQuery box{boxes_.data(), {}, {}, &hits};
+    const double grow = slack_ + 1e-8 * r;
+    const double blo[3] = {lo.x, lo.y, lo.z}, bhi[3] = {hi.x, hi.y, hi.z};
+    for (int k = 0; k < 3; ++k) {
+      box.lo[k] = down(blo[k] - centre_[k] - grow);
+      box.hi[k] = up(bhi[k] - centre_[k] + grow);
+    }
+    rtcPointQuery(scene_, &q, &ctx, collect_prim, &box);
     for (uint32_t f : hits) out.push_back(f);
   }
 
@@ -149,6 +190,7 @@ struct MeshIndex::Impl {
 
   RTCScene scene_ = nullptr;
   size_t n_faces_;
+  std::vector<float> boxes_;
   double centre_[3] = {0, 0, 0};
   double slack_ = 0;
 };
