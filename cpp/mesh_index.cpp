@@ -145,9 +145,8 @@ struct MeshIndex::Impl {
     RTCPointQueryContext ctx;
     rtcInitPointQueryContext(&ctx);
     std::vector<uint32_t> hits;
-    // The box grown by more than the caller's own slack (index.rs: 1e-9 of its diagonal)
-    // and the centring's rounding, then rounded outwards: every face the caller's exact
-    // box test would keep passes.
+    // The box grown by the slack that covers the centring's rounding, then rounded
+    // outwards: no face whose exact box meets the query box is dropped.
     BoxQuery box{boxes_.data(), {}, {}, &hits};
     const double grow = slack_ + 1e-8 * r;
     const double blo[3] = {lo.x, lo.y, lo.z}, bhi[3] = {hi.x, hi.y, hi.z};

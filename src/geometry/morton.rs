@@ -38,8 +38,8 @@ impl MortonKeys {
 
 /// The permutation that sorts `ids` by the Morton keys of their points `pos[id]` within
 /// the points' bounding box (ties by position in `ids`).
-pub fn space_order(pos: &[Point], ids: impl ExactSizeIterator<Item = u32> + Clone) -> Vec<usize> {
-    let points: Vec<Point> = ids.clone().map(|i| pos[i as usize]).collect();
+pub fn space_order(pos: &[Point], ids: impl Iterator<Item = u32>) -> Vec<usize> {
+    let points: Vec<Point> = ids.map(|i| pos[i as usize]).collect();
     let Some((lo, hi)) = super::bounding_box(&points) else {
         return Vec::new();
     };

@@ -45,19 +45,13 @@ impl MeshIndex {
         Triangle::from_ids(&self.vertices, self.faces[f as usize])
     }
 
-    /// Appends to `out` every face whose bounding box overlaps the box `lo..hi` (and, as
-    /// float slack, possibly a few that do not). Never misses one.
+    /// Appends to `out` every face whose bounding box overlaps the box `lo..hi`, and
+    /// possibly a few whose boxes miss it by less than the index's float slack (1e-5 of the
+    /// mesh's diagonal): the C++ side already cuts Embree's sphere back to the box, by the
+    /// faces' float boxes rounded outwards. Never misses one.
     pub fn box_candidates(&self, lo: &Point, hi: &Point, out: &mut Vec<u32>) {
         let start = out.len();
-        let mut raw = Vec::new();
-        bridge::index_box_query(&self.inner, &p3(lo), &p3(hi), &mut raw);
-        // The sphere query is loose; cut it back to true box overlap (with a relative slack
-        // far above float rounding) so the exact tests run on few faces.
-        let slack = 1e-9 * (hi - lo).norm().max(f64::MIN_POSITIVE);
-        out.extend(raw.into_iter().filter(|&f| {
-            let (flo, fhi) = self.triangle(f).bounding_box();
-            (0..3).all(|k| flo[k] <= hi[k] + slack && fhi[k] >= lo[k] - slack)
-        }));
+        bridge::index_box_query(&self.inner, &p3(lo), &p3(hi), out);
         debug_assert!(out[start..]
             .iter()
             .all(|&f| (f as usize) < self.faces.len()));

@@ -147,21 +147,16 @@ pub fn complete(
             let frozen: &Mesh = mesh;
             let frozen_oracle: &ContactOracle = oracle;
             // Searched in space order, for the caches; applied in the order given.
-            let mut found: Vec<(usize, u32, Option<Placement>)> =
-                space_order(pos, waiting.iter().copied())
-                    .into_par_iter()
-                    .map(|i| {
-                        let p = waiting[i];
-                        (
-                            i,
-                            p,
-                            find_site(frozen, pos, frozen_oracle, &tree, p, ranking),
-                        )
-                    })
-                    .collect();
-            found.sort_unstable_by_key(|f| f.0);
-            let found: Vec<(u32, Option<Placement>)> =
-                found.into_iter().map(|(_, p, pl)| (p, pl)).collect();
+            let order = space_order(pos, waiting.iter().copied());
+            let sites: Vec<Option<Placement>> = order
+                .par_iter()
+                .map(|&i| find_site(frozen, pos, frozen_oracle, &tree, waiting[i], ranking))
+                .collect();
+            let mut found: Vec<(u32, Option<Placement>)> =
+                waiting.iter().map(|&p| (p, None)).collect();
+            for (&i, site) in order.iter().zip(sites) {
+                found[i].1 = site;
+            }
             let nowhere: Vec<u32> = found
                 .iter()
                 .filter(|f| f.1.is_none())
