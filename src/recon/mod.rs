@@ -5,6 +5,7 @@ mod carcase;
 mod completion;
 mod error;
 mod insert;
+mod long_edges;
 pub mod merge;
 mod mesh_vertices;
 pub mod optimize;

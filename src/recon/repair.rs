@@ -22,28 +22,18 @@
 //! raising the mean-curvature energy by 19 %.) "Long" is relative to each endpoint's distance
 //! to its 8th nearest point, which adapts to varying density.
 
-use crate::geometry::kdtree::KdTree;
 use crate::geometry::Point;
 use crate::kernel::collinear;
 use crate::mesh::{HalfEdgeId, Mesh, VertexId};
 
 use super::completion::complete;
+use super::long_edges::{is_stray, Long, Sampling, Target};
 use super::optimize::{flip_is_legal, FlipSession, OptimizeSettings};
 use super::oracle::ContactOracle;
-use super::pieces::Pieces;
 use super::reorder::coarse_levels;
 use super::visibility::Ranking;
 use super::{ReconError, Silent};
 
-/// The neighbour whose distance measures the local spacing.
-const SPACING_NEIGHBOUR: usize = 8;
-/// An edge is long when it exceeds this many local spacings.
-const LONG: f64 = 2.0;
-/// A point is near an edge's middle within this fraction of its half-length.
-const CROWDED: f64 = 0.75;
-/// A point lies in a face's plane when closer to it than this fraction of the edge length:
-/// rounding, on planes that are flat only to rounding (a tilted cube: 1e-16).
-const FLAT: f64 = 1e-9;
 /// A bridge's region also holds the points within this many local spacings of its two ends:
 /// the sheets it leaves, or the points go back the way they were. On bunny00 the points
 /// within half a bridge's length of its middle (13) grew the bridge again; with its ends'
@@ -88,135 +78,6 @@ pub struct RepairStats {
     pub strays_before: u64,
     /// Long edges at stray points after.
     pub strays_after: u64,
-}
-
-/// Distance from each point to its 8th nearest other point.
-fn local_spacing(pos: &[Point], tree: &KdTree) -> Vec<f64> {
-    use rayon::prelude::*;
-    pos.par_iter()
-        .map(|p| {
-            tree.nearest(p, SPACING_NEIGHBOUR + 1)
-                .last()
-                .map_or(0.0, |d| d.0.sqrt())
-        })
-        .collect()
-}
-
-/// Which long edges a repair pass goes after.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Target {
-    /// Long edges whose middle has an input point closer than `CROWDED` half-lengths, off
-    /// the plane of one of the edge's faces: a membrane over a concavity has the
-    /// concavity's points beneath it. The test spares the edges that are long because the
-    /// sampling is sparse there, as across a slice stack's end cap, where nothing lies near
-    /// the middle of an edge, and the slivers of a region flat to rounding, where the
-    /// points lie in the faces' planes.
-    Membrane,
-    /// Long edges with nothing near their middle that are also more than `LONG` times the
-    /// median edge at each endpoint: a bridge from one sheet of the surface to another
-    /// across the gap between them (bunny00's vertices: six edges 4× the median between
-    /// the two sides of a fold, the whole Hausdorff distance, 19.9 ‰). Across a slice gap
-    /// or an end cap, edges that long are the rule at their endpoints, not the exception.
-    Bridge,
-    /// Long edges at a stray point: one connected to none of its `SPACING_NEIGHBOUR` nearest
-    /// points. It went in early, into a face far away, before its neighbours were in, and
-    /// stayed: on a triceratops cut by 40 z-planes one point at a foot was the apex of three
-    /// triangles 1.9 units long (7 local spacings) down to the other foot, which made the
-    /// whole Hausdorff distance (44 ‰). Its pass takes out that point alone and puts it
-    /// back, now beside its neighbours (29 ‰).
-    Stray,
-    /// Bridges that separate the mesh, and the piece hanging on them ([`super::pieces`]):
-    /// its pass takes the piece out whole and grows it back front by front from where it
-    /// meets the rest ([`fronts`]), so that it does not regrow across the gap.
-    Hanging,
-}
-
-/// Whether none of `v`'s mesh neighbours is among its `SPACING_NEIGHBOUR` nearest points.
-fn is_stray(mesh: &Mesh, pos: &[Point], tree: &KdTree, v: VertexId) -> bool {
-    let near = tree.nearest(&pos[v as usize], SPACING_NEIGHBOUR + 1);
-    !mesh
-        .outgoing(v)
-        .any(|h| near.iter().any(|&(_, w)| w == mesh.target(h)))
-}
-
-/// The long edges of one kind, and for hanging pieces the pieces they hang on.
-struct Long {
-    /// (Excess length, half-edge), longest excess first.
-    edges: Vec<(f64, HalfEdgeId)>,
-    /// For `Target::Hanging`: the mesh cut at every bridge. It stays valid as long as the
-    /// mesh it was cut from: a refused pass restores that mesh, ids included.
-    pieces: Option<Pieces>,
-}
-
-/// The long edges of `target`'s kind: edges longer than `LONG` local spacings that pass
-/// `target`'s test.
-fn long_edges(mesh: &Mesh, pos: &[Point], tree: &KdTree, spacing: &[f64], target: Target) -> Long {
-    use rayon::prelude::*;
-    let edges: Vec<HalfEdgeId> = mesh.edges().collect();
-    let mut out: Vec<(f64, HalfEdgeId)> = edges
-        .par_iter()
-        .filter_map(|&h| {
-            let (a, b) = (mesh.origin(h), mesh.target(h));
-            let (pa, pb) = (pos[a as usize], pos[b as usize]);
-            let len = (pa - pb).norm();
-            let excess = len - LONG * spacing[a as usize].max(spacing[b as usize]);
-            if excess <= 0.0 {
-                return None;
-            }
-            // The input points near the edge's middle (its endpoints aside).
-            let crowding = || -> Vec<Point> {
-                let mid = Point::from((pa.coords + pb.coords) / 2.0);
-                let r2 = (CROWDED * len / 2.0).powi(2);
-                tree.nearest(&mid, 3)
-                    .iter()
-                    .filter(|&&(d2, v)| v != a && v != b && d2 < r2)
-                    .map(|&(_, v)| pos[v as usize])
-                    .collect()
-            };
-            let hit = match target {
-                Target::Stray => is_stray(mesh, pos, tree, a) || is_stray(mesh, pos, tree, b),
-                Target::Membrane => {
-                    let planes = [h, mesh.twin(h)].map(|g| {
-                        let [p, q, r] = mesh.face(mesh.face_of(g)).map(|v| pos[v as usize]);
-                        (p, (q - p).cross(&(r - p)).normalize())
-                    });
-                    // A point in the planes of both faces at the edge is on a region flat to
-                    // rounding, where every triangulation is as close to the points: no
-                    // target.
-                    crowding().iter().any(|w| {
-                        planes
-                            .iter()
-                            .any(|(p, n)| (w - p).dot(n).abs() > FLAT * len)
-                    })
-                }
-                Target::Bridge | Target::Hanging => {
-                    crowding().is_empty()
-                        && [a, b]
-                            .into_iter()
-                            .all(|v| len > LONG * median_edge(mesh, pos, v))
-                }
-            };
-            hit.then_some((excess, h))
-        })
-        .collect();
-    let pieces = (target == Target::Hanging).then(|| {
-        let pieces = Pieces::cut(mesh, out.iter().map(|e| e.1));
-        out.retain(|e| pieces.hanging(mesh, e.1).is_some());
-        pieces
-    });
-    out.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
-    Long { edges: out, pieces }
-}
-
-/// The median length of the edges at `v`.
-fn median_edge(mesh: &Mesh, pos: &[Point], v: VertexId) -> f64 {
-    let p = pos[v as usize];
-    let mut lens: Vec<f64> = mesh
-        .outgoing(v)
-        .map(|h| (pos[mesh.target(h) as usize] - p).norm())
-        .collect();
-    let mid = lens.len() / 2;
-    *lens.select_nth_unstable_by(mid, f64::total_cmp).1
 }
 
 fn total_excess(edges: &[(f64, HalfEdgeId)]) -> f64 {
@@ -326,34 +187,24 @@ fn coarse_to_fine(pos: &[Point], removed: &[VertexId]) -> Vec<Vec<u32>> {
 /// beside the one before, so a piece grows back out of where it meets the rest of the
 /// surface rather than into whatever face is nearest across a gap (a man's leg, taken out
 /// whole, went straight back onto the other heel when put back coarse to fine).
-fn fronts(pos: &[Point], tree: &KdTree, removed: &[VertexId]) -> Vec<Vec<u32>> {
-    use rayon::prelude::*;
+fn fronts(sampling: &Sampling, removed: &[VertexId]) -> Vec<Vec<u32>> {
     const UNREACHED: usize = usize::MAX;
     // The front of each point: 0 for the mesh left, UNREACHED for removed points so far.
-    let mut front = vec![0; pos.len()];
+    let mut front = vec![0; sampling.len()];
     for &v in removed {
         front[v as usize] = UNREACHED;
     }
-    let near: Vec<Vec<u32>> = removed
-        .par_iter()
-        .map(|&v| {
-            tree.nearest(&pos[v as usize], SPACING_NEIGHBOUR + 1)
-                .into_iter()
-                .map(|(_, w)| w)
-                .filter(|&w| w != v)
-                .collect()
-        })
-        .collect();
     let mut out: Vec<Vec<u32>> = Vec::new();
     loop {
         let k = out.len() + 1;
+        // A point is among its own nearest, but unreached, so it never reaches itself.
         let next: Vec<u32> = removed
             .iter()
-            .zip(&near)
-            .filter(|&(&v, ws)| {
-                front[v as usize] == UNREACHED && ws.iter().any(|&w| front[w as usize] < k)
+            .copied()
+            .filter(|&v| {
+                front[v as usize] == UNREACHED
+                    && sampling.near(v).iter().any(|&w| front[w as usize] < k)
             })
-            .map(|(&v, _)| v)
             .collect();
         if next.is_empty() {
             break;
@@ -385,13 +236,11 @@ pub fn repair(
     settings: OptimizeSettings,
     flips: &mut FlipSession,
 ) -> Result<RepairStats, ReconError> {
-    let tree = KdTree::over(pos);
-    let spacing = local_spacing(pos, &tree);
+    let sampling = Sampling::over(pos);
     let mut out = RepairStats::default();
     let ctx = Context {
         pos,
-        tree: &tree,
-        spacing: &spacing,
+        sampling: &sampling,
         settings,
     };
     let membranes = ctx.repair_kind(mesh, oracle, flips, Target::Membrane, &mut out)?;
@@ -422,8 +271,7 @@ pub fn repair(
 /// What every pass of one repair reads.
 struct Context<'a> {
     pos: &'a [Point],
-    tree: &'a KdTree,
-    spacing: &'a [f64],
+    sampling: &'a Sampling,
     settings: OptimizeSettings<'a>,
 }
 
@@ -468,7 +316,7 @@ impl Context<'_> {
         budget: usize,
         target: Target,
     ) -> Vec<VertexId> {
-        let (pos, tree, spacing) = (self.pos, self.tree, self.spacing);
+        let (pos, sampling) = (self.pos, self.sampling);
         let mut seen = vec![false; pos.len()];
         let mut out = Vec::new();
         // For hanging pieces: the pieces taken so far.
@@ -481,14 +329,14 @@ impl Context<'_> {
             let (a, b) = (pos[u as usize], pos[v as usize]);
             let about_middle = || {
                 let mid = Point::from((a.coords + b.coords) / 2.0);
-                tree.within(&mid, 0.5 * (a - b).norm())
+                sampling.tree.within(&mid, 0.5 * (a - b).norm())
             };
             let near: Vec<VertexId> = match target {
                 Target::Membrane => about_middle().into_iter().chain([u, v]).collect(),
                 Target::Bridge => {
-                    let ends = [(u, a), (v, b)]
-                        .into_iter()
-                        .flat_map(|(w, p)| tree.within(&p, BRIDGE_ENDS * spacing[w as usize]));
+                    let ends = [(u, a), (v, b)].into_iter().flat_map(|(w, p)| {
+                        sampling.tree.within(&p, BRIDGE_ENDS * sampling.spacing(w))
+                    });
                     about_middle()
                         .into_iter()
                         .chain(ends)
@@ -511,7 +359,7 @@ impl Context<'_> {
                 // A stray point alone: its neighbours are where it belongs.
                 Target::Stray => [u, v]
                     .into_iter()
-                    .filter(|&w| is_stray(mesh, pos, tree, w))
+                    .filter(|&w| is_stray(mesh, sampling, w))
                     .collect(),
             };
             for w in near {
@@ -536,8 +384,8 @@ impl Context<'_> {
         target: Target,
         out: &mut RepairStats,
     ) -> Result<(u64, u64), ReconError> {
-        let (pos, tree, spacing, settings) = (self.pos, self.tree, self.spacing, self.settings);
-        let mut long = long_edges(mesh, pos, tree, spacing, target);
+        let (pos, sampling, settings) = (self.pos, self.sampling, self.settings);
+        let mut long = Long::find(mesh, pos, sampling, target);
         let before = long.edges.len() as u64;
         let budget = (pos.len() / 4).clamp(64, MAX_REGION);
         let mut energy = settings.criterion.energy(mesh, pos);
@@ -552,12 +400,12 @@ impl Context<'_> {
             work += targets.len();
             let (saved_mesh, saved_stats) = (mesh.clone(), flips.stats);
             let regrow = |removed: &[VertexId]| match target {
-                Target::Hanging => fronts(pos, tree, removed),
+                Target::Hanging => fronts(sampling, removed),
                 _ => coarse_to_fine(pos, removed),
             };
             let kept = match pass(mesh, pos, oracle, &targets, regrow, settings, flips) {
                 Ok(Some(n)) => {
-                    let now = long_edges(mesh, pos, tree, spacing, target);
+                    let now = long.after(&saved_mesh, mesh, pos, sampling, target);
                     let e = settings.criterion.energy(mesh, pos);
                     let better =
                         total_excess(&now.edges) < total_excess(&long.edges) && e <= energy;
@@ -588,8 +436,9 @@ impl Context<'_> {
 
 #[cfg(test)]
 mod tests {
+    use super::super::long_edges::tests::tube;
     use super::*;
-    use crate::data::{blob, random_on_surface, tilt};
+    use crate::data::{blob, random_on_surface};
     use crate::eval::AabbTree;
     use crate::geometry::criteria::test_support::bumpy_mesh;
     use crate::geometry::IndexedMesh;
@@ -625,58 +474,11 @@ mod tests {
         assert!(removed >= pos.len() / 2, "only {removed} vertices came out");
     }
 
-    /// A closed tube of `rings` rings of 12 points, 6 apart, with fan caps: the band edges
-    /// are long (the 8th neighbour of a rim point is 1.73 away) and nothing lies near their
-    /// middles.
-    fn tube(rings: usize) -> (Mesh, Vec<Point>) {
-        const M: u32 = 12;
-        let mut pos: Vec<Point> = (0..rings)
-            .flat_map(|r| {
-                (0..M).map(move |i| {
-                    let t = std::f64::consts::TAU * f64::from(i) / f64::from(M);
-                    Point::new(t.cos(), t.sin(), 6.0 * r as f64)
-                })
-            })
-            .collect();
-        let ring = |r: usize, i: u32| r as u32 * M + i % M;
-        let (bottom, top) = (pos.len() as u32, pos.len() as u32 + 1);
-        pos.push(Point::new(0.0, 0.0, 0.0));
-        pos.push(Point::new(0.0, 0.0, 6.0 * (rings - 1) as f64));
-        let mut faces = Vec::new();
-        for i in 0..M {
-            faces.push([bottom, ring(0, i + 1), ring(0, i)]);
-            faces.push([top, ring(rings - 1, i), ring(rings - 1, i + 1)]);
-            for r in 0..rings - 1 {
-                faces.push([ring(r, i), ring(r, i + 1), ring(r + 1, i + 1)]);
-                faces.push([ring(r, i), ring(r + 1, i + 1), ring(r + 1, i)]);
-            }
-        }
-        (Mesh::from_faces(pos.len(), &faces).unwrap(), pos)
-    }
-
-    #[test]
-    fn bridges_are_long_edges_that_are_the_exception_at_both_ends() {
-        let count = |rings: usize, target: Target| {
-            let (mesh, pos) = tube(rings);
-            let tree = KdTree::over(&pos);
-            let spacing = local_spacing(&pos, &tree);
-            long_edges(&mesh, &pos, &tree, &spacing, target).edges.len()
-        };
-        // Two rings: every rim point has two rim edges and its cap's centre close by, so its
-        // two band edges are bridges, as between two sheets of a fold.
-        assert_eq!(count(2, Target::Bridge), 24);
-        // Three rings: at the middle ring band edges are the rule, as across slice gaps.
-        assert_eq!(count(3, Target::Bridge), 0);
-        // Nothing lies near any band edge's middle: no membranes either way.
-        assert_eq!(count(2, Target::Membrane) + count(3, Target::Membrane), 0);
-    }
-
     /// A repair context under mean curvature and MEFA-4, the defaults.
-    fn mean_mefa<'a>(pos: &'a [Point], tree: &'a KdTree, spacing: &'a [f64]) -> Context<'a> {
+    fn mean_mefa<'a>(pos: &'a [Point], sampling: &'a Sampling) -> Context<'a> {
         Context {
             pos,
-            tree,
-            spacing,
+            sampling,
             settings: OptimizeSettings {
                 criterion: &crate::geometry::criteria::MeanCurvature,
                 optimizer: crate::recon::Optimizer::Mefa,
@@ -690,11 +492,10 @@ mod tests {
         // Two rings: the band of bridges between the caps cuts the mesh in two, and the
         // region of the first edge is one whole cap, rim and centre.
         let (mesh, pos) = tube(2);
-        let tree = KdTree::over(&pos);
-        let spacing = local_spacing(&pos, &tree);
-        let long = long_edges(&mesh, &pos, &tree, &spacing, Target::Hanging);
+        let sampling = Sampling::over(&pos);
+        let long = Long::find(&mesh, &pos, &sampling, Target::Hanging);
         assert_eq!(long.edges.len(), 24);
-        let ctx = mean_mefa(&pos, &tree, &spacing);
+        let ctx = mean_mefa(&pos, &sampling);
         let none = vec![false; pos.len()];
         let mut region = ctx.region(&mesh, &long, &none, 64, Target::Hanging);
         region.sort_unstable();
@@ -708,9 +509,8 @@ mod tests {
             .is_empty());
         // Three rings: the band edges are no bridges, so nothing hangs.
         let (mesh, pos) = tube(3);
-        let tree = KdTree::over(&pos);
-        let spacing = local_spacing(&pos, &tree);
-        assert!(long_edges(&mesh, &pos, &tree, &spacing, Target::Hanging)
+        let sampling = Sampling::over(&pos);
+        assert!(Long::find(&mesh, &pos, &sampling, Target::Hanging)
             .edges
             .is_empty());
     }
@@ -722,9 +522,9 @@ mod tests {
         let pos: Vec<Point> = (0..30)
             .map(|i| Point::new(f64::from(i), 0.0, 0.0))
             .collect();
-        let tree = KdTree::over(&pos);
+        let sampling = Sampling::over(&pos);
         let removed: Vec<u32> = (10..30).rev().collect();
-        let fronts = super::fronts(&pos, &tree, &removed);
+        let fronts = super::fronts(&sampling, &removed);
         let all: Vec<u32> = fronts.concat();
         assert_eq!(all.len(), removed.len());
         // Every point's front is never before that of a point nearer the points left.
@@ -738,7 +538,7 @@ mod tests {
         // A point that no front reaches (nothing left near it, nor near its neighbours)
         // comes last.
         let far: Vec<u32> = (0..30).collect();
-        assert_eq!(super::fronts(&pos, &tree, &far), vec![far.clone()]);
+        assert_eq!(super::fronts(&sampling, &far), vec![far.clone()]);
     }
 
     #[test]
@@ -757,13 +557,13 @@ mod tests {
         faces.swap_remove(cap);
         faces.extend([[bottom, r1, p], [r1, r0, p], [r0, bottom, p]]);
         let mesh = Mesh::from_faces(pos.len(), &faces).unwrap();
-        let tree = KdTree::over(&pos);
-        let spacing = local_spacing(&pos, &tree);
+        let sampling = Sampling::over(&pos);
         let stray: Vec<u32> = (0..pos.len() as u32)
-            .filter(|&v| is_stray(&mesh, &pos, &tree, v))
+            .filter(|&v| is_stray(&mesh, &sampling, v))
             .collect();
         assert_eq!(stray, [p]);
-        let mut ends: Vec<[u32; 2]> = long_edges(&mesh, &pos, &tree, &spacing, Target::Stray)
+        let long = Long::find(&mesh, &pos, &sampling, Target::Stray);
+        let mut ends: Vec<[u32; 2]> = long
             .edges
             .iter()
             .map(|&(_, h)| {
@@ -775,51 +575,9 @@ mod tests {
         ends.sort_unstable();
         assert_eq!(ends, [[r0, p], [r1, p], [bottom, p]]);
         // The pass takes out the stray point alone.
-        let ctx = mean_mefa(&pos, &tree, &spacing);
-        let long = long_edges(&mesh, &pos, &tree, &spacing, Target::Stray);
+        let ctx = mean_mefa(&pos, &sampling);
         let none = vec![false; pos.len()];
         assert_eq!(ctx.region(&mesh, &long, &none, 64, Target::Stray), [p]);
-    }
-
-    #[test]
-    fn a_point_in_the_plane_of_both_faces_does_not_make_a_membrane() {
-        // A square (A B C D, with c by the middle of the diagonal A C) over an apex: the
-        // diagonal is long and c lies by its middle.
-        let pillow = |lift: f64| {
-            let pos: Vec<Point> = [
-                [0.0, 0.0, 0.0],
-                [1.0, 0.0, 0.0],
-                [1.0, 1.0, 0.0],
-                [0.0, 1.0, 0.0],
-                [0.5, 0.52, lift],
-                [0.5, 0.5, -1.0],
-            ]
-            .iter()
-            .map(|&[x, y, z]| tilt(Point::new(x, y, z)))
-            .collect();
-            let faces = [
-                [0, 1, 2],
-                [0, 2, 4],
-                [4, 2, 3],
-                [0, 4, 3],
-                [1, 0, 5],
-                [2, 1, 5],
-                [3, 2, 5],
-                [0, 3, 5],
-            ];
-            let mesh = Mesh::from_faces(pos.len(), &faces).unwrap();
-            let tree = KdTree::over(&pos);
-            let long = long_edges(&mesh, &pos, &tree, &[0.1; 6], Target::Membrane);
-            long.edges.iter().any(|&(_, h)| {
-                let mut ends = [mesh.origin(h), mesh.target(h)];
-                ends.sort_unstable();
-                ends == [0, 2]
-            })
-        };
-        // Flat only to rounding (the square is turned), c in the plane: no membrane.
-        assert!(!pillow(0.0));
-        // c off the plane of A B C: the diagonal spans over it.
-        assert!(pillow(0.05));
     }
 
     /// Largest and mean distance from the face centroids of `mesh` to `truth`.
