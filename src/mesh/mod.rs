@@ -16,6 +16,7 @@
 mod build;
 mod check;
 mod connectivity;
+mod diff;
 mod error;
 mod flip;
 mod iter;

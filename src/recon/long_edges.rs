@@ -147,7 +147,7 @@ impl Long {
         if target == Target::Hanging {
             return Long::find(mesh, pos, sampling, target);
         }
-        let touched = touched_vertices(before, mesh);
+        let touched = mesh.changed_vertices(before);
         let untouched = |v: VertexId| !touched[v as usize];
         let mut found: Vec<(f64, HalfEdgeId)> = self
             .edges
@@ -155,16 +155,12 @@ impl Long {
             .filter(|&&(_, h)| untouched(before.origin(h)) && untouched(before.target(h)))
             .copied()
             .collect();
-        let again: Vec<VertexId> = (0..touched.len() as VertexId)
-            .filter(|&v| touched[v as usize])
-            .collect();
-        found.par_extend(again.par_iter().flat_map_iter(|&v| {
-            mesh.outgoing(v)
-                // An edge with both ends touched is tested from its smaller end.
-                .filter(move |&h| untouched(mesh.target(h)) || v < mesh.target(h))
-                .map(|h| h.min(mesh.twin(h)))
-                .filter_map(|h| excess(mesh, pos, sampling, target, h).map(|x| (x, h)))
-        }));
+        let again = mesh.edges_at(&touched);
+        found.par_extend(
+            again
+                .par_iter()
+                .filter_map(|&h| excess(mesh, pos, sampling, target, h).map(|x| (x, h))),
+        );
         Long::from_found(mesh, found, target)
     }
 
@@ -244,23 +240,6 @@ fn median_edge(mesh: &Mesh, pos: &[Point], v: VertexId) -> f64 {
         .collect();
     let mid = lens.len() / 2;
     *lens.select_nth_unstable_by(mid, f64::total_cmp).1
-}
-
-/// The vertices of every face slot whose corners differ between `before` and `after`
-/// (faces made, changed, removed or moved to another slot): a vertex none of whose slots
-/// changed has the same faces, with the same half-edge ids, in both.
-fn touched_vertices(before: &Mesh, after: &Mesh) -> Vec<bool> {
-    let mut touched = vec![false; before.n_vertices().max(after.n_vertices())];
-    let slot = |m: &Mesh, f: usize| (f < m.n_faces()).then(|| m.face(f as u32));
-    for f in 0..before.n_faces().max(after.n_faces()) {
-        let (old, new) = (slot(before, f), slot(after, f));
-        if old != new {
-            for v in old.into_iter().chain(new).flatten() {
-                touched[v as usize] = true;
-            }
-        }
-    }
-    touched
 }
 
 #[cfg(test)]

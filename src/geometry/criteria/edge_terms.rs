@@ -14,16 +14,23 @@ fn face_normal(mesh: &Mesh, pos: &[Point], f: u32) -> Vector3<f64> {
     normal(&a, &b, &c)
 }
 
-/// Σ over all edges of `term`.
+/// Σ over all edges of `term`. Repair compares whole energies after every pass, so the
+/// terms are computed in parallel; they are summed in edge order, so the total has the bits
+/// a sequential sum has.
 pub fn edge_energy(mesh: &Mesh, pos: &[Point], term: EdgeTerm) -> f64 {
-    mesh.edges()
+    use rayon::prelude::*;
+    let terms: Vec<f64> = (0..mesh.n_halfedges() as HalfEdgeId)
+        .into_par_iter()
+        .with_min_len(4096)
+        .filter(|&h| h < mesh.twin(h))
         .map(|h| {
             let (a, b) = (mesh.origin(h), mesh.target(h));
             let n1 = face_normal(mesh, pos, mesh.face_of(h));
             let n2 = face_normal(mesh, pos, mesh.face_of(mesh.twin(h)));
             term(&pos[a as usize], &pos[b as usize], &n1, &n2)
         })
-        .sum()
+        .collect();
+    terms.iter().sum()
 }
 
 /// Where a flip delta takes the normals and terms of the mesh as it is: computed afresh or

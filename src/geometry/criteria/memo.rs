@@ -94,7 +94,10 @@ impl DeltaMemo {
         DeltaMemo::with_sets(NORMAL_SETS, TERM_SETS)
     }
 
+    /// Set counts are powers of two, so a set is found by a mask, not a division (the
+    /// search looks up hundreds of millions of entries).
     fn with_sets(normals: usize, terms: usize) -> DeltaMemo {
+        assert!(normals.is_power_of_two() && terms.is_power_of_two());
         DeltaMemo {
             normals: Vec::new(),
             terms: Vec::new(),
@@ -194,14 +197,14 @@ impl DeltaMemo {
         if self.normals.is_empty() {
             self.normals = vec![[(EMPTY_FACE, Vector3::zeros()); 2]; self.sets.0];
         }
-        &mut self.normals[f as usize % self.sets.0]
+        &mut self.normals[f as usize & (self.sets.0 - 1)]
     }
 
     fn term_ways(&mut self, h: HalfEdgeId) -> &mut Ways<[u32; 4], f64> {
         if self.terms.is_empty() {
             self.terms = vec![[(EMPTY_EDGE, 0.0); 2]; self.sets.1];
         }
-        &mut self.terms[h as usize % self.sets.1]
+        &mut self.terms[h as usize & (self.sets.1 - 1)]
     }
 }
 
@@ -228,7 +231,7 @@ mod tests {
     fn stale_entries_are_recomputed_through_flips_and_unflips() {
         let criteria = [&MeanCurvature as &dyn FlipCriterion, &AngleBetweenNormals];
         // Tiny memos too, where faces and half-edges share sets.
-        let sizes = [(NORMAL_SETS, TERM_SETS), (3, 5)];
+        let sizes = [(NORMAL_SETS, TERM_SETS), (4, 8)];
         for (c, sets) in criteria.into_iter().flat_map(|c| sizes.map(|s| (c, s))) {
             let (mut mesh, pos) = bumpy_mesh();
             let mut memo = DeltaMemo::with_sets(sets.0, sets.1);

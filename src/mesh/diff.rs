@@ -1,0 +1,97 @@
+//! What changed between two versions of one mesh, for the callers that redo work only where
+//! the mesh changed.
+
+use super::{HalfEdgeId, Mesh, VertexId};
+
+impl Mesh {
+    /// Marks (by vertex id) the corners of every face slot whose corners differ between
+    /// `before` and `self`: faces made, changed, removed, or moved to another slot. A vertex
+    /// left unmarked has the same faces in both, at the same slots, so the same half-edge
+    /// ids around it.
+    pub fn changed_vertices(&self, before: &Mesh) -> Vec<bool> {
+        let mut changed = vec![false; before.n_vertices().max(self.n_vertices())];
+        let slot = |m: &Mesh, f: usize| (f < m.n_faces()).then(|| m.face(f as u32));
+        for f in 0..before.n_faces().max(self.n_faces()) {
+            let (old, new) = (slot(before, f), slot(self, f));
+            if old != new {
+                for v in old.into_iter().chain(new).flatten() {
+                    changed[v as usize] = true;
+                }
+            }
+        }
+        changed
+    }
+
+    /// The edges at the vertices marked in `marked`, each once, by its smaller half-edge
+    /// (as [`Mesh::edges`] gives it).
+    pub fn edges_at(&self, marked: &[bool]) -> Vec<HalfEdgeId> {
+        let mut out = Vec::new();
+        for v in (0..marked.len() as VertexId).filter(|&v| marked[v as usize]) {
+            for h in self.outgoing(v) {
+                let w = self.target(h);
+                // An edge with both ends marked is listed from its smaller end.
+                if !marked[w as usize] || v < w {
+                    out.push(h.min(self.twin(h)));
+                }
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::fixtures::octahedron;
+
+    #[test]
+    fn a_flip_changes_the_four_corners_of_its_quadrilateral() {
+        let before = octahedron();
+        let mut m = before.clone();
+        assert!(m.changed_vertices(&before).iter().all(|&c| !c));
+        let h = m.halfedge(0, 2).unwrap();
+        let quad = [0, 2, m.opposite(h), m.opposite(m.twin(h))];
+        m.flip(h).unwrap();
+        let changed = m.changed_vertices(&before);
+        for v in 0..6 {
+            assert_eq!(changed[v as usize], quad.contains(&v), "vertex {v}");
+        }
+        // The edges at the four, each once: all but the one between the other two vertices.
+        let listed = m.edges_at(&changed);
+        let mut want: Vec<u32> = m
+            .edges()
+            .filter(|&h| changed[m.origin(h) as usize] || changed[m.target(h) as usize])
+            .collect();
+        let mut got = listed.clone();
+        got.sort_unstable();
+        want.sort_unstable();
+        assert_eq!(got, want);
+        assert_eq!(listed.len(), 11);
+    }
+
+    #[test]
+    fn a_removed_vertex_and_the_faces_moved_to_other_slots_are_changed() {
+        let before = octahedron();
+        let mut m = before.clone();
+        // Flip vertex 0 down to degree 3, then remove it.
+        let h = m.outgoing(0).next().unwrap();
+        m.flip(h).unwrap();
+        m.remove_vertex(0).unwrap();
+        let changed = m.changed_vertices(&before);
+        assert!(changed[0]);
+        assert!(m.is_isolated(0));
+        // Every vertex whose faces differ is marked: compare the faces at each vertex.
+        for v in 1..6u32 {
+            let faces = |mesh: &super::Mesh| {
+                let mut f: Vec<[u32; 3]> = (0..mesh.n_faces() as u32)
+                    .map(|f| mesh.face(f))
+                    .filter(|c| c.contains(&v))
+                    .collect();
+                f.sort_unstable();
+                f
+            };
+            if faces(&before) != faces(&m) {
+                assert!(changed[v as usize], "vertex {v}");
+            }
+        }
+    }
+}
