@@ -76,10 +76,15 @@ pub struct DistanceStats {
     pub a_to_b_mean: f64,
     /// The area-weighted mean distance from `b` to `a`.
     pub b_to_a_mean: f64,
+    /// Where on `a` the largest distance to `b` was found: where to look for the defect.
+    pub a_to_b_farthest: [f64; 3],
+    /// Where on `b` the largest distance to `a` was found.
+    pub b_to_a_farthest: [f64; 3],
 }
 
 impl DistanceStats {
-    /// Every distance multiplied by `factor` (e.g. 1 / diagonal to make them relative).
+    /// Every distance multiplied by `factor` (e.g. 1 / diagonal to make them relative); the
+    /// places stay where they are.
     pub fn scaled(&self, factor: f64) -> Self {
         DistanceStats {
             hausdorff: self.hausdorff * factor,
@@ -88,6 +93,7 @@ impl DistanceStats {
             b_to_a_max: self.b_to_a_max * factor,
             a_to_b_mean: self.a_to_b_mean * factor,
             b_to_a_mean: self.b_to_a_mean * factor,
+            ..*self
         }
     }
 }
@@ -120,13 +126,40 @@ pub fn surface_distance(
         b_to_a_max: ba.max,
         a_to_b_mean: ab.mean,
         b_to_a_mean: ba.mean,
+        a_to_b_farthest: ab.farthest.into(),
+        b_to_a_farthest: ba.farthest.into(),
     })
 }
 
-/// Maximum and mean distance from one surface to the other.
+/// Maximum and mean distance from one surface to the other, and where the maximum is.
 struct OneSided {
     max: f64,
     mean: f64,
+    farthest: Point,
+}
+
+/// The largest distance so far and the first sample that had it.
+#[derive(Clone, Copy)]
+struct Farthest(f64, Point);
+
+impl Farthest {
+    fn none() -> Self {
+        Farthest(f64::NEG_INFINITY, Point::origin())
+    }
+
+    fn see(&mut self, d: f64, p: &Point) {
+        if d > self.0 {
+            *self = Farthest(d, *p);
+        }
+    }
+
+    fn max(self, other: Farthest) -> Farthest {
+        if other.0 > self.0 {
+            other
+        } else {
+            self
+        }
+    }
 }
 
 /// Samples `from` (vertices, `n` uniform points, refinement) and measures each sample's
@@ -145,14 +178,17 @@ fn one_sided(
     for &v in from.faces.iter().flatten() {
         used[v as usize] = true;
     }
-    let vertex_distances: Vec<f64> = from
+    let vertex_distances: Vec<(f64, Point)> = from
         .vertices
         .par_iter()
         .zip(used.par_iter())
         .filter(|(_, &u)| u)
-        .map(|(p, _)| distance(p))
+        .map(|(p, _)| (distance(p), *p))
         .collect();
-    let mut max = vertex_distances.iter().copied().fold(0.0, f64::max);
+    let mut far = Farthest::none();
+    for (d, p) in &vertex_distances {
+        far.see(*d, p);
+    }
 
     let mut face_max = vec![f64::NEG_INFINITY; from.faces.len()];
     let mut sum = 0.0;
@@ -166,9 +202,9 @@ fn one_sided(
             })
             .collect();
         let d: Vec<f64> = batch.par_iter().map(|(p, _)| distance(p)).collect();
-        for (&(_, f), &d) in batch.iter().zip(&d) {
+        for (&(p, f), &d) in batch.iter().zip(&d) {
             sum += d;
-            max = max.max(d);
+            far.see(d, &p);
             let m = &mut face_max[f as usize];
             *m = m.max(d);
         }
@@ -177,11 +213,15 @@ fn one_sided(
     let mean = if n > 0 {
         sum / n as f64
     } else {
-        vertex_distances.iter().sum::<f64>() / vertex_distances.len().max(1) as f64
+        vertex_distances.iter().map(|v| v.0).sum::<f64>() / vertex_distances.len().max(1) as f64
     };
 
-    let max = max.max(refined_max(sampler, &face_max, &distance, &mut rng));
-    OneSided { max, mean }
+    let far = far.max(refined_max(sampler, &face_max, &distance, &mut rng));
+    OneSided {
+        max: far.0,
+        mean,
+        farthest: far.1,
+    }
 }
 
 /// The largest distance over `REFINE_SAMPLES` new points on each of the `REFINE_FACES`
@@ -191,13 +231,13 @@ fn refined_max(
     face_max: &[f64],
     distance: &(impl Fn(&Point) -> f64 + Sync),
     rng: &mut ChaCha8Rng,
-) -> f64 {
+) -> Farthest {
     let mut ranked: Vec<u32> = (0..face_max.len() as u32)
         .filter(|&f| face_max[f as usize] > f64::NEG_INFINITY)
         .collect();
     let k = REFINE_FACES.min(ranked.len());
     if k == 0 {
-        return f64::NEG_INFINITY;
+        return Farthest::none();
     }
     // Largest first, ties by face id: the choice does not depend on the sort.
     let by_distance = |x: &u32, y: &u32| {
@@ -216,10 +256,12 @@ fn refined_max(
                 .collect::<Vec<_>>()
         })
         .collect();
-    extra
-        .par_iter()
-        .map(distance)
-        .reduce(|| f64::NEG_INFINITY, f64::max)
+    let d: Vec<f64> = extra.par_iter().map(distance).collect();
+    let mut far = Farthest::none();
+    for (d, p) in d.iter().zip(&extra) {
+        far.see(*d, p);
+    }
+    far
 }
 
 #[cfg(test)]
@@ -234,6 +276,27 @@ mod tests {
             p.x += d;
         }
         m
+    }
+
+    #[test]
+    fn the_farthest_place_is_where_the_surfaces_part() {
+        let cube = cube_grid(1.0, 4);
+        // A corner pulled out: the mesh is farthest from the cube there.
+        let mut bumped = cube.clone();
+        let corner = (0..bumped.vertices.len())
+            .max_by(|&i, &j| {
+                let s = |k: usize| bumped.vertices[k].coords.sum();
+                s(i).total_cmp(&s(j))
+            })
+            .unwrap();
+        bumped.vertices[corner] += nalgebra::Vector3::new(0.2, 0.2, 0.2);
+        let s = surface_distance(&bumped, &cube, SampleCount::PerSide(20_000), 1).unwrap();
+        let want = bumped.vertices[corner];
+        assert_eq!(s.a_to_b_farthest, [want.x, want.y, want.z]);
+        assert!((s.a_to_b_max - 0.2 * 3f64.sqrt()).abs() < 1e-12, "{s:?}");
+        // The other way, the farthest place is on the cube, near the corner.
+        let near = nalgebra::Vector3::from(s.b_to_a_farthest) - want.coords;
+        assert!(near.norm() < 0.5, "{s:?}");
     }
 
     #[test]

@@ -59,6 +59,8 @@ pub struct Evaluation {
     pub mesh_to_truth_max: Option<f64>,
     /// Largest distance from the truth to the mesh ÷ the diagonal (missing surface).
     pub truth_to_mesh_max: Option<f64>,
+    /// Where on the mesh `mesh_to_truth_max` was found: the spurious surface to look at.
+    pub mesh_farthest_point: Option<[f64; 3]>,
     /// Smallest triangle angle, degrees.
     pub min_angle: Option<f64>,
     /// First percentile of the triangle angles, degrees.
@@ -112,6 +114,7 @@ pub fn evaluate(
         mean_distance: distances.map(|d| d.mean),
         mesh_to_truth_max: distances.map(|d| d.a_to_b_max),
         truth_to_mesh_max: distances.map(|d| d.b_to_a_max),
+        mesh_farthest_point: distances.map(|d| d.a_to_b_farthest),
         min_angle: angles.map(|a| a.min),
         angle_p01: angles.map(|a| a.p01),
         median_angle: angles.map(|a| a.median),
