@@ -31,30 +31,33 @@ const FLAT: f64 = 1e-9;
 /// spacing, which adapts "long" to varying density).
 pub(super) struct Sampling {
     pub(super) tree: KdTree,
-    /// `SPACING_NEIGHBOUR + 1` nearest points of each point (itself first), as the tree
-    /// gives them; fewer only when there are fewer points.
-    near: Vec<Vec<u32>>,
+    /// The `stride` nearest points of each point (itself first), as the tree gives them:
+    /// `SPACING_NEIGHBOUR + 1`, or all when there are fewer points.
+    near: Vec<u32>,
+    stride: usize,
     spacing: Vec<f64>,
 }
 
 impl Sampling {
     pub(super) fn over(pos: &[Point]) -> Sampling {
         let tree = KdTree::over(pos);
-        let nearest: Vec<Vec<(f64, u32)>> = pos
-            .par_iter()
-            .map(|p| tree.nearest(p, SPACING_NEIGHBOUR + 1))
-            .collect();
+        let stride = (SPACING_NEIGHBOUR + 1).min(pos.len());
+        let nearest: Vec<Vec<(f64, u32)>> =
+            pos.par_iter().map(|p| tree.nearest(p, stride)).collect();
         let spacing = nearest
             .iter()
             .map(|n| n.last().map_or(0.0, |d| d.0.sqrt()))
             .collect();
-        let near = nearest
-            .into_iter()
-            .map(|n| n.into_iter().map(|(_, w)| w).collect())
-            .collect();
+        let near: Vec<u32> = nearest.iter().flatten().map(|&(_, w)| w).collect();
+        assert_eq!(
+            near.len(),
+            stride * pos.len(),
+            "the tree gives every point's nearest"
+        );
         Sampling {
             tree,
             near,
+            stride,
             spacing,
         }
     }
@@ -71,7 +74,8 @@ impl Sampling {
 
     /// `v`'s nearest points, `v` itself among them.
     pub(super) fn near(&self, v: VertexId) -> &[u32] {
-        &self.near[v as usize]
+        let from = v as usize * self.stride;
+        &self.near[from..from + self.stride]
     }
 }
 

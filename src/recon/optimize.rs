@@ -281,9 +281,12 @@ fn mefa_pass(
         // cache; what is found does not depend on the order (it is sorted below).
         let frozen: &Mesh = mesh;
         in_space_order(&mut edges, pos);
+        // Every piece rayon splits off copies the mesh, so at most two pieces per thread
+        // (it made about 12 per pass on a 100k sphere, each an O(n) copy).
+        let pieces = 2 * rayon::current_num_threads();
         edges
             .par_iter()
-            .with_min_len(PARALLEL_MEFA / 4)
+            .with_min_len(edges.len().div_ceil(pieces).max(PARALLEL_MEFA / 4))
             .map_init(
                 || (frozen.clone(), DeltaMemo::new()),
                 |(copy, memo), &e| best_from(copy, memo, e),
