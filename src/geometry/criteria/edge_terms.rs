@@ -19,11 +19,11 @@ fn face_normal(mesh: &Mesh, pos: &[Point], f: u32) -> Vector3<f64> {
 /// a sequential sum has.
 pub fn edge_energy(mesh: &Mesh, pos: &[Point], term: EdgeTerm) -> f64 {
     use rayon::prelude::*;
-    let terms: Vec<f64> = (0..mesh.n_halfedges() as HalfEdgeId)
-        .into_par_iter()
+    let edges: Vec<HalfEdgeId> = mesh.edges().collect();
+    let terms: Vec<f64> = edges
+        .par_iter()
         .with_min_len(4096)
-        .filter(|&h| h < mesh.twin(h))
-        .map(|h| {
+        .map(|&h| {
             let (a, b) = (mesh.origin(h), mesh.target(h));
             let n1 = face_normal(mesh, pos, mesh.face_of(h));
             let n2 = face_normal(mesh, pos, mesh.face_of(mesh.twin(h)));
