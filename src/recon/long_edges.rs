@@ -42,18 +42,24 @@ impl Sampling {
     pub(super) fn over(pos: &[Point]) -> Sampling {
         let tree = KdTree::over(pos);
         let stride = (SPACING_NEIGHBOUR + 1).min(pos.len());
-        let nearest: Vec<Vec<(f64, u32)>> =
-            pos.par_iter().map(|p| tree.nearest(p, stride)).collect();
-        let spacing = nearest
-            .iter()
-            .map(|n| n.last().map_or(0.0, |d| d.0.sqrt()))
+        // Written in place: a list per point would hold ~170 bytes a point at once.
+        let mut near = vec![0; stride * pos.len()];
+        let spacing = near
+            .par_chunks_mut(stride.max(1))
+            .zip(pos.par_iter())
+            .map(|(out, p)| {
+                let nearest = tree.nearest(p, stride);
+                assert_eq!(
+                    nearest.len(),
+                    stride,
+                    "the tree gives every point's nearest"
+                );
+                for (o, &(_, w)) in out.iter_mut().zip(&nearest) {
+                    *o = w;
+                }
+                nearest.last().map_or(0.0, |d| d.0.sqrt())
+            })
             .collect();
-        let near: Vec<u32> = nearest.iter().flatten().map(|&(_, w)| w).collect();
-        assert_eq!(
-            near.len(),
-            stride * pos.len(),
-            "the tree gives every point's nearest"
-        );
         Sampling {
             tree,
             near,
