@@ -1,6 +1,8 @@
 //! Z-order (Morton) keys: sorting by them puts points near in space near in the order, so
 //! work done in that order reads memory (mesh, positions, caches) that is already warm.
 
+use rayon::prelude::*;
+
 use super::Point;
 
 /// Bits per axis: 3 × 21 fit a `u64`.
@@ -44,9 +46,14 @@ pub fn space_order(pos: &[Point], ids: impl Iterator<Item = u32>) -> Vec<usize> 
         return Vec::new();
     };
     let keys = MortonKeys::new(lo, hi);
-    let mut order: Vec<usize> = (0..points.len()).collect();
-    order.sort_by_cached_key(|&i| (keys.key(&points[i]), i));
-    order
+    // In parallel: the optimiser sorts every edge of a 1M-point mesh this way once per pass.
+    let mut keyed: Vec<(u64, usize)> = points
+        .par_iter()
+        .enumerate()
+        .map(|(i, p)| (keys.key(p), i))
+        .collect();
+    keyed.par_sort_unstable();
+    keyed.into_iter().map(|(_, i)| i).collect()
 }
 
 /// The low 21 bits of `x`, two zero bits after each.

@@ -1,22 +1,31 @@
 //! What changed between two versions of one mesh, for the callers that redo work only where
 //! the mesh changed.
 
-use super::{HalfEdgeId, Mesh, VertexId};
+use super::{FaceId, HalfEdgeId, Mesh, VertexId};
 
 impl Mesh {
+    /// The corners of face slot `f`, if the mesh has that many faces.
+    fn slot(&self, f: FaceId) -> Option<[VertexId; 3]> {
+        ((f as usize) < self.n_faces()).then(|| self.face(f))
+    }
+
+    /// The face slots whose corners differ between `before` and `self`: faces made,
+    /// changed, removed, or moved to another slot (a slot only one of them has counts).
+    pub fn changed_faces(&self, before: &Mesh) -> Vec<FaceId> {
+        let slots = before.n_faces().max(self.n_faces()) as FaceId;
+        (0..slots)
+            .filter(|&f| before.slot(f) != self.slot(f))
+            .collect()
+    }
+
     /// Marks (by vertex id) the corners of every face slot whose corners differ between
-    /// `before` and `self`: faces made, changed, removed, or moved to another slot. A vertex
-    /// left unmarked has the same faces in both, at the same slots, so the same half-edge
-    /// ids around it.
+    /// `before` and `self` ([`Mesh::changed_faces`]). A vertex left unmarked has the same
+    /// faces in both, at the same slots, so the same half-edge ids around it.
     pub fn changed_vertices(&self, before: &Mesh) -> Vec<bool> {
         let mut changed = vec![false; before.n_vertices().max(self.n_vertices())];
-        let slot = |m: &Mesh, f: usize| (f < m.n_faces()).then(|| m.face(f as u32));
-        for f in 0..before.n_faces().max(self.n_faces()) {
-            let (old, new) = (slot(before, f), slot(self, f));
-            if old != new {
-                for v in old.into_iter().chain(new).flatten() {
-                    changed[v as usize] = true;
-                }
+        for f in self.changed_faces(before) {
+            for v in before.slot(f).into_iter().chain(self.slot(f)).flatten() {
+                changed[v as usize] = true;
             }
         }
         changed

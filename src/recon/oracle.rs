@@ -40,6 +40,21 @@ impl ContactOracle {
         Ok(())
     }
 
+    /// Makes the oracle answer for `now` instead of `was`, the mesh it answered for, by
+    /// the face slots that differ between them: putting back a mesh saved before a refused
+    /// repair pass costs what the pass changed, where a rebuild cost a snapshot of the
+    /// whole mesh (a 2M-face Embree build) every time.
+    pub fn switch(&mut self, was: &Mesh, now: &Mesh, pos: &[Point]) -> Result<(), KernelError> {
+        for f in now.changed_faces(was) {
+            if (f as usize) < now.n_faces() {
+                self.touch(now, pos, f);
+            } else {
+                self.forget(f);
+            }
+        }
+        self.refresh_if_stale(now, pos)
+    }
+
     /// Refreshes once the overlay has cost the queries about what a rebuild costs, or holds
     /// a quarter of the faces. A rebuild costs O(F) for F faces; between rebuilds, a query
     /// whose box is too big for the overlay's grid (the carcase's needles from v*) scans
@@ -124,8 +139,8 @@ impl ContactOracle {
 
     fn overlay_blocker(&self, pos: &[Point], tri: [u32; 3], ignore: &[FaceId]) -> Option<Blocker> {
         let t = Triangle::from_ids(pos, tri);
-        let (ids, others): (Vec<FaceId>, Vec<Triangle>) =
-            self.overlay.candidates(&t, ignore).into_iter().unzip();
+        let (mut ids, mut others) = (Vec::new(), Vec::new());
+        self.overlay.candidates(&t, ignore, &mut ids, &mut others);
         first_improper_contact(&t, &others).map(|i| (ids[i], others[i]))
     }
 }
@@ -156,4 +171,64 @@ pub fn paranoid_check(mesh: &Mesh, pos: &[Point], stage: &str) {
             .map(|&(f, g)| (f, faces[f as usize], g, faces[g as usize]))
             .collect::<Vec<_>>()
     );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::data::{blob, random_on_surface};
+    use crate::recon::{reconstruct, ReconOptions, Silent};
+
+    #[test]
+    fn a_switched_oracle_answers_as_one_built_for_the_mesh_it_switched_to() {
+        let pts = random_on_surface(&blob(5), 400, 6);
+        let plain = ReconOptions {
+            starts: 1,
+            repair: false,
+            ..ReconOptions::default()
+        };
+        let r = reconstruct(&pts, &plain, &Silent).unwrap();
+        let pos = r.mesh.vertices;
+        let base = Mesh::from_faces(pos.len(), &r.mesh.faces).unwrap();
+        // Flips (faces changed in place) and removals (faces dropped and moved to other
+        // slots); whether they keep the mesh embedded does not matter to the oracle.
+        let mut edited = base.clone();
+        let mut state = 11u64;
+        let mut next = |n: usize| {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 33) as usize % n
+        };
+        for i in 0..200 {
+            let degree_3 = (0..pos.len() as u32).find(|&v| edited.degree(v) == 3);
+            match degree_3 {
+                Some(v) if i % 4 == 0 => drop(edited.remove_vertex(v)),
+                _ => drop(edited.flip(next(edited.n_halfedges()) as u32)),
+            }
+        }
+        assert!(edited.n_faces() < base.n_faces());
+        // Every face of both meshes and every flip's triangles.
+        let probes: Vec<[u32; 3]> = [&base, &edited]
+            .into_iter()
+            .flat_map(|m| {
+                let flips = m.edges().flat_map(|h| {
+                    let (a, b) = m.flip_result(h);
+                    [a, b]
+                });
+                m.faces().into_iter().chain(flips.collect::<Vec<_>>())
+            })
+            .collect();
+        let answers = |o: &ContactOracle| -> Vec<bool> {
+            probes.iter().map(|&t| o.is_free(&pos, t, &[])).collect()
+        };
+        let fresh = |m: &Mesh| answers(&ContactOracle::new(m, &pos).unwrap());
+        let (for_base, for_edited) = (fresh(&base), fresh(&edited));
+        assert_ne!(for_base, for_edited, "the probes tell the meshes apart");
+        for (was, now, want) in [(&base, &edited, &for_edited), (&edited, &base, &for_base)] {
+            let mut oracle = ContactOracle::new(was, &pos).unwrap();
+            oracle.switch(was, now, &pos).unwrap();
+            assert_eq!(&answers(&oracle), want);
+        }
+    }
 }

@@ -6,8 +6,9 @@
 //! a query checks every changed face. The overlay counts the faces such scans visit, so the
 //! oracle can rebuild its snapshot once they have cost about as much as a rebuild.
 
-use std::collections::HashMap;
 use std::sync::atomic::{AtomicU64, Ordering};
+
+use rustc_hash::FxHashMap;
 
 use crate::geometry::Point;
 use crate::kernel::Triangle;
@@ -18,25 +19,59 @@ const MAX_CELLS: i64 = 64;
 
 type Cell = (i64, i64, i64);
 
-/// A changed face: its triangle, box, and grid cells (`None`: checked by every query).
+/// A changed face and its grid cells (`None`: checked by every query).
 struct Entry {
-    id: FaceId,
-    tri: Triangle,
-    lo: Point,
-    hi: Point,
+    face: Face,
     cells: Option<[i64; 6]>,
 }
 
-impl Entry {
-    fn overlaps(&self, lo: &Point, hi: &Point) -> bool {
-        (0..3).all(|k| self.lo[k] <= hi[k] && self.hi[k] >= lo[k])
+/// A changed face as every cell it spans lists it, triangle and all, so a query reads a
+/// cell's faces in one run of memory instead of looking each one up (those lookups, a cache
+/// miss or two per face, were most of a 100k sphere's overlay queries). Its box is worked
+/// out again from the corners, which costs less than the memory to hold it.
+#[derive(Clone, Copy)]
+struct Face {
+    id: FaceId,
+    tri: Triangle,
+}
+
+impl Face {
+    fn bounds(&self) -> Bounds {
+        let (lo, hi) = self.tri.bounding_box();
+        Bounds::of(&lo, &hi)
+    }
+}
+
+/// An axis-aligned box.
+#[derive(Clone, Copy)]
+struct Bounds {
+    lo: [f64; 3],
+    hi: [f64; 3],
+}
+
+impl Bounds {
+    fn of(lo: &Point, hi: &Point) -> Self {
+        Bounds {
+            lo: [lo.x, lo.y, lo.z],
+            hi: [hi.x, hi.y, hi.z],
+        }
+    }
+
+    fn overlaps(&self, q: &Bounds) -> bool {
+        (0..3).all(|k| self.lo[k] <= q.hi[k] && self.hi[k] >= q.lo[k])
+    }
+
+    /// The low corner of the overlap with `q`: in both boxes, so in exactly one cell that
+    /// both span.
+    fn meet(&self, q: &Bounds) -> [f64; 3] {
+        [0, 1, 2].map(|k| self.lo[k].max(q.lo[k]))
     }
 }
 
 /// The changed faces, gridded.
 pub(super) struct Overlay {
     cell: f64,
-    cells: HashMap<Cell, Vec<FaceId>>,
+    cells: FxHashMap<Cell, Vec<Face>>,
     entries: Vec<Entry>,
     /// Index into `entries` by face id (`u32::MAX`: not changed).
     slot: Vec<u32>,
@@ -55,7 +90,7 @@ impl Overlay {
     fn with_cell(cell: f64) -> Self {
         Overlay {
             cell,
-            cells: HashMap::new(),
+            cells: FxHashMap::default(),
             entries: Vec::new(),
             slot: Vec::new(),
             big: Vec::new(),
@@ -78,15 +113,20 @@ impl Overlay {
         self.entries.len()
     }
 
-    fn entry(&self, id: FaceId) -> Option<&Entry> {
-        let s = *self.slot.get(id as usize)?;
-        self.entries.get(s as usize)
+    fn face(&self, id: FaceId) -> &Face {
+        &self.entries[self.slot[id as usize] as usize].face
     }
 
-    /// The grid cells of box `lo..hi`, or `None` when it spans more than `MAX_CELLS`.
-    fn range(&self, lo: &Point, hi: &Point) -> Option<[i64; 6]> {
-        let c = |x: f64| (x / self.cell).floor() as i64;
-        let r = [c(lo.x), c(lo.y), c(lo.z), c(hi.x), c(hi.y), c(hi.z)];
+    /// The grid cell of coordinate `x` on one axis.
+    fn coordinate(&self, x: f64) -> i64 {
+        (x / self.cell).floor() as i64
+    }
+
+    /// The grid cells of box `b`, or `None` when it spans more than `MAX_CELLS`.
+    fn range(&self, b: &Bounds) -> Option<[i64; 6]> {
+        let [lx, ly, lz] = b.lo.map(|x| self.coordinate(x));
+        let [hx, hy, hz] = b.hi.map(|x| self.coordinate(x));
+        let r = [lx, ly, lz, hx, hy, hz];
         let side = |k: usize| r[k + 3].saturating_sub(r[k]).saturating_add(1);
         let span = side(0).saturating_mul(side(1)).saturating_mul(side(2));
         (span <= MAX_CELLS).then_some(r)
@@ -112,12 +152,12 @@ impl Overlay {
         self.slot[id as usize] = u32::MAX;
         let old = self.entries.swap_remove(s as usize);
         if let Some(moved) = self.entries.get(s as usize) {
-            self.slot[moved.id as usize] = s;
+            self.slot[moved.face.id as usize] = s;
         }
         match old.cells {
             Some(r) => Self::for_cells(&r, |k| {
                 if let Some(v) = self.cells.get_mut(&k) {
-                    v.retain(|&f| f != id);
+                    v.retain(|f| f.id != id);
                 }
             }),
             None => self.big.retain(|&f| f != id),
@@ -126,68 +166,75 @@ impl Overlay {
 
     pub(super) fn insert(&mut self, id: FaceId, tri: Triangle) {
         self.remove(id);
-        let (lo, hi) = tri.bounding_box();
-        let cells = self.range(&lo, &hi);
+        let face = Face { id, tri };
+        let cells = self.range(&face.bounds());
         match &cells {
-            Some(r) => Self::for_cells(r, |k| self.cells.entry(k).or_default().push(id)),
+            Some(r) => Self::for_cells(r, |k| self.cells.entry(k).or_default().push(face)),
             None => self.big.push(id),
         }
         if self.slot.len() <= id as usize {
             self.slot.resize(id as usize + 1, u32::MAX);
         }
         self.slot[id as usize] = self.entries.len() as u32;
-        self.entries.push(Entry {
-            id,
-            tri,
-            lo,
-            hi,
-            cells,
-        });
+        self.entries.push(Entry { face, cells });
     }
 
-    /// The changed faces (id, corners) whose boxes overlap that of `t`, except those in
-    /// `ignore`.
-    pub(super) fn candidates(&self, t: &Triangle, ignore: &[FaceId]) -> Vec<(FaceId, Triangle)> {
+    /// Appends the changed faces whose boxes overlap that of `t`, except those in `ignore`,
+    /// to `ids` and their triangles to `tris`.
+    pub(super) fn candidates(
+        &self,
+        t: &Triangle,
+        ignore: &[FaceId],
+        ids: &mut Vec<FaceId>,
+        tris: &mut Vec<Triangle>,
+    ) {
         let (lo, hi) = t.bounding_box();
-        let mut out = Vec::new();
-        self.for_overlapping(&lo, &hi, |e| {
-            if !ignore.contains(&e.id) {
-                out.push((e.id, e.tri));
+        self.for_overlapping(&lo, &hi, |f| {
+            if !ignore.contains(&f.id) {
+                ids.push(f.id);
+                tris.push(f.tri);
             }
         });
-        out
     }
 
     /// Appends the ids of the changed faces whose boxes overlap `lo..hi`.
     pub(super) fn ids_in(&self, lo: &Point, hi: &Point, out: &mut Vec<FaceId>) {
-        self.for_overlapping(lo, hi, |e| out.push(e.id));
+        self.for_overlapping(lo, hi, |f| out.push(f.id));
     }
 
-    /// Calls `f` on each entry whose box overlaps `lo..hi`: those the grid holds in its
-    /// cells and those too big for it, or, for a box too big for the grid, all entries.
-    fn for_overlapping(&self, lo: &Point, hi: &Point, f: impl FnMut(&Entry)) {
-        let Some(r) = self.range(lo, hi) else {
+    /// Calls `f` once on each entry whose box overlaps `lo..hi`: those the grid holds in its
+    /// cells and those too big for it, or, for a box too big for the grid, all entries. A
+    /// face in several of the query's cells is taken in the one that holds the low corner of
+    /// the two boxes' overlap, which spares collecting and sorting the ids.
+    fn for_overlapping(&self, lo: &Point, hi: &Point, mut f: impl FnMut(&Face)) {
+        let q = Bounds::of(lo, hi);
+        let Some(r) = self.range(&q) else {
             self.count_scan(self.entries.len());
             self.entries
                 .iter()
-                .filter(|e| e.overlaps(lo, hi))
+                .map(|e| &e.face)
+                .filter(|face| face.bounds().overlaps(&q))
                 .for_each(f);
             return;
         };
-        let mut ids: Vec<FaceId> = Vec::new();
         Self::for_cells(&r, |k| {
-            if let Some(v) = self.cells.get(&k) {
-                ids.extend(v);
+            let Some(listed) = self.cells.get(&k) else {
+                return;
+            };
+            for face in listed {
+                let b = face.bounds();
+                if b.overlaps(&q) && b.meet(&q).map(|x| self.coordinate(x)) == [k.0, k.1, k.2] {
+                    f(face);
+                }
             }
         });
-        ids.sort_unstable();
-        ids.dedup();
         self.count_scan(self.big.len());
-        ids.extend(&self.big);
-        ids.into_iter()
-            .filter_map(|id| self.entry(id))
-            .filter(|e| e.overlaps(lo, hi))
-            .for_each(f);
+        for &id in &self.big {
+            let face = self.face(id);
+            if face.bounds().overlaps(&q) {
+                f(face);
+            }
+        }
     }
 }
 
@@ -266,15 +313,15 @@ mod tests {
             assert_eq!(grid.len(), live.len());
             let q = rng.triangle(step + 1);
             let ignore = [id, id + 1];
-            let mut got: Vec<u32> = grid
-                .candidates(&q, &ignore)
-                .iter()
-                .map(|&(f, t)| {
-                    assert_eq!(t.ids, live[&f].ids);
-                    f
-                })
-                .collect();
+            let (mut got, mut tris) = (Vec::new(), Vec::new());
+            grid.candidates(&q, &ignore, &mut got, &mut tris);
+            for (f, t) in got.iter().zip(&tris) {
+                assert_eq!(t.ids, live[f].ids);
+            }
+            let n = got.len();
             got.sort_unstable();
+            got.dedup();
+            assert_eq!(got.len(), n, "a face reported twice, step {step}");
             let (lo, hi) = q.bounding_box();
             let mut want: Vec<u32> = live
                 .iter()

@@ -256,13 +256,14 @@ pub fn repair(
     if ctx.bridges_and_strays(mesh, oracle, flips, &mut out, pieces_first)? > 0 {
         let first = (std::mem::replace(mesh, start), flips.stats, out);
         (flips.stats, out) = (start_stats, start_out);
-        oracle.refresh(mesh, pos)?;
+        oracle.switch(&first.0, mesh, pos)?;
         let bridges_first = [Target::Bridge, Target::Hanging];
         ctx.bridges_and_strays(mesh, oracle, flips, &mut out, bridges_first)?;
         let energy = |m: &Mesh| settings.criterion.energy(m, pos);
         if energy(&first.0) <= energy(mesh) {
-            (*mesh, flips.stats, out) = first;
-            oracle.refresh(mesh, pos)?;
+            let second = std::mem::replace(mesh, first.0);
+            (flips.stats, out) = (first.1, first.2);
+            oracle.switch(&second, mesh, pos)?;
         }
     }
     Ok(out)
@@ -421,13 +422,13 @@ impl Context<'_> {
             };
             if !kept {
                 refused += 1;
-                *mesh = saved_mesh;
+                let edited = std::mem::replace(mesh, saved_mesh);
                 flips.stats = saved_stats;
                 for v in targets {
                     blocked[v as usize] = true;
                 }
                 // The oracle saw the refused pass's edits, not the restored mesh.
-                oracle.refresh(mesh, pos)?;
+                oracle.switch(&edited, mesh, pos)?;
             }
         }
         Ok((before, long.edges.len() as u64))
