@@ -117,10 +117,11 @@ pub fn convert(
     let start = Instant::now();
     let (points, slices, warnings) = read_input(input, settings.slice_spacing)?;
     let n_points = points.len();
-    let (mesh, self_intersections) = match &settings.method {
+    // A reconstruction's final check has the facts already, on the very faces written.
+    let (mesh, self_intersections, t) = match &settings.method {
         Method::Carcase(opts) => {
             let rec = reconstruct(&points, opts, progress).map_err(JobError::Reconstruct)?;
-            (rec.mesh, rec.report.self_intersections)
+            (rec.mesh, rec.report.self_intersections, rec.topology)
         }
         Method::Baseline(method) => {
             let out = baseline(*method, &points).map_err(JobError::Kernel)?;
@@ -136,7 +137,8 @@ pub fn convert(
                     .self_intersections()
                     .len()
             };
-            (mesh, count)
+            let t = analyze(mesh.vertices.len(), &mesh.faces);
+            (mesh, count, t)
         }
     };
     if let Some(dir) = output.parent().filter(|d| !d.as_os_str().is_empty()) {
@@ -147,7 +149,6 @@ pub fn convert(
     }
     io::write_mesh(output, &mesh, Some(settings.format), settings.ascii)
         .map_err(JobError::Write)?;
-    let t = analyze(mesh.vertices.len(), &mesh.faces);
     Ok(Converted {
         facts: Facts {
             points: n_points,

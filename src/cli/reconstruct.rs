@@ -121,7 +121,12 @@ pub fn run(args: &ReconstructArgs) -> Result<()> {
     let seconds = start.elapsed().as_secs_f64();
     io::write_mesh(&args.output, &rec.mesh, args.output_format, args.ascii)
         .with_context(|| format!("writing {}", args.output.display()))?;
-    let facts = MeshFacts::of(&rec.mesh)?;
+    // The final check inside `reconstruct` found these on the very faces written (at 1M
+    // points, working them out again cost as much as that check, 12 s).
+    let facts = MeshFacts {
+        topo: rec.topology.clone(),
+        self_intersections: rec.report.self_intersections,
+    };
     let r = &rec.report;
     let report = json!({
         "input": args.points.display().to_string(),

@@ -12,6 +12,7 @@ use cxx::UniquePtr;
 use super::ffi::bridge;
 use super::predicates::{first_improper_contact, segment_meets_triangle, Triangle};
 use super::{p3, KernelError};
+use crate::geometry::morton::space_order;
 use crate::geometry::Point;
 
 /// A BVH over the faces of a mesh as they were when it was built.
@@ -95,8 +96,12 @@ impl MeshIndex {
     /// face id first: the self-intersections of the mesh.
     pub fn self_intersections(&self) -> Vec<(u32, u32)> {
         use rayon::prelude::*;
-        (0..self.faces.len() as u32)
+        // Faces near in space one after the other, so the tree's nodes and the triangles
+        // they lead to are in cache (face ids follow insertion, which jumps about).
+        let order = space_order(&self.vertices, self.faces.iter().map(|f| f[0]));
+        let mut pairs: Vec<(u32, u32)> = order
             .into_par_iter()
+            .map(|f| f as u32)
             .flat_map_iter(|f| {
                 let t = self.triangle(f);
                 let (lo, hi) = t.bounding_box();
@@ -111,7 +116,9 @@ impl MeshIndex {
                     .map(move |g| (f, g))
                     .collect::<Vec<_>>()
             })
-            .collect()
+            .collect();
+        pairs.sort_unstable();
+        pairs
     }
 }
 

@@ -3,7 +3,7 @@
 
 use super::union_find::UnionFind;
 use super::{Mesh, VertexId, NONE};
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 
 /// Counts and flags describing the topology of a face list; every field is
 /// defined for any input, so broken outputs can still be reported.
@@ -91,7 +91,8 @@ pub fn analyze(n_vertices: usize, faces: &[[VertexId; 3]]) -> TopologyReport {
     let mut pinched = vec![false; n];
     let mut components = UnionFind::new(faces.len());
     let mut corners = UnionFind::new(3 * faces.len());
-    let mut edges: HashMap<(VertexId, VertexId), EdgeUse> = HashMap::with_capacity(2 * faces.len());
+    let mut edges: FxHashMap<(VertexId, VertexId), EdgeUse> =
+        FxHashMap::with_capacity_and_hasher(2 * faces.len(), Default::default());
 
     for (f, face) in faces.iter().enumerate() {
         let f = f as u32;

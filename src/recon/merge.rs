@@ -1,7 +1,7 @@
 //! Merging duplicate input points (exactly equal, or closer than a tolerance) before
 //! reconstruction: a mesh cannot have two vertices at one place, and the report counts them.
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 
 use crate::geometry::Point;
 
@@ -25,7 +25,8 @@ pub fn merge_points(points: &[Point], tol: f64) -> Merged {
         first_input: Vec::new(),
     };
     if tol <= 0.0 {
-        let mut seen: HashMap<[u64; 3], u32> = HashMap::with_capacity(points.len());
+        let mut seen: FxHashMap<[u64; 3], u32> =
+            FxHashMap::with_capacity_and_hasher(points.len(), Default::default());
         for (i, p) in points.iter().enumerate() {
             let key = [p.x, p.y, p.z].map(|c| (c + 0.0).to_bits());
             let id = *seen.entry(key).or_insert_with(|| {
@@ -38,7 +39,8 @@ pub fn merge_points(points: &[Point], tol: f64) -> Merged {
         return out;
     }
     let cell = |p: &Point| [p.x, p.y, p.z].map(|c| (c / tol).floor() as i64);
-    let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::with_capacity(points.len());
+    let mut grid: FxHashMap<[i64; 3], Vec<u32>> =
+        FxHashMap::with_capacity_and_hasher(points.len(), Default::default());
     for (i, p) in points.iter().enumerate() {
         let c = cell(p);
         let mut found = None;

@@ -7,7 +7,7 @@ use std::time::Instant;
 use crate::geometry::criteria::Criterion;
 use crate::geometry::{IndexedMesh, Point};
 use crate::kernel::MeshIndex;
-use crate::mesh::Mesh;
+use crate::mesh::{Mesh, TopologyReport};
 
 use super::carcase::build_carcase;
 use super::completion::complete;
@@ -145,6 +145,9 @@ pub struct StartReport {
 pub struct Reconstruction {
     /// Vertices (the distinct input points) and faces.
     pub mesh: IndexedMesh,
+    /// The topology of `mesh` as the final check found it (closed, genus 0, one piece, no
+    /// self-intersecting pair), so that a caller need not work it out again.
+    pub topology: TopologyReport,
     /// What happened.
     pub report: ReconReport,
 }
@@ -253,11 +256,16 @@ pub fn reconstruct(
         let out = final_check(&mesh, pos)?;
         Ok((out, 0, 0))
     })?;
+    let (out, topology) = out;
     report.vertices = out.vertices.len();
     report.faces = out.faces.len();
     report.genus0_closed_manifold = true;
     report.self_intersections = 0;
-    Ok(Reconstruction { mesh: out, report })
+    Ok(Reconstruction {
+        mesh: out,
+        topology,
+        report,
+    })
 }
 
 /// One start: tetrahedron → carcase → completion (the insertion batches optimised as deep as
@@ -423,7 +431,7 @@ pub fn optimize_mesh(
 
 /// Checks the result from scratch, independently of how it was built: half-edge invariants,
 /// topology of the exported faces, every point a vertex, and no self-intersecting pair.
-fn final_check(mesh: &Mesh, pos: Vec<Point>) -> Result<IndexedMesh, ReconError> {
+fn final_check(mesh: &Mesh, pos: Vec<Point>) -> Result<(IndexedMesh, TopologyReport), ReconError> {
     mesh.check().map_err(ReconError::Check)?;
     let faces = mesh.faces();
     let topo = crate::mesh::analyze(pos.len(), &faces);
@@ -451,10 +459,11 @@ fn final_check(mesh: &Mesh, pos: Vec<Point>) -> Result<IndexedMesh, ReconError> 
             show(g)
         )));
     }
-    Ok(IndexedMesh {
+    let mesh = IndexedMesh {
         vertices: pos,
         faces,
-    })
+    };
+    Ok((mesh, topo))
 }
 
 #[cfg(test)]
