@@ -1,5 +1,5 @@
 //! The contact oracle's overlay: the faces changed since the last snapshot, in a hash grid
-//! for small faces and queries and in one dense array of boxes for the rest.
+//! for small faces and queries and in one dense array for the rest.
 //!
 //! The carcase is full of needles (v*, a, p) from v* across the whole surface, whose boxes
 //! span thousands of cells: such a face is not gridded but checked by every query, and such
