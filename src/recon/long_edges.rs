@@ -347,21 +347,26 @@ pub(super) mod tests {
         assert!(pillow(0.05));
     }
 
-    #[test]
-    fn the_edges_found_after_a_change_are_those_found_from_scratch() {
-        // The plain method leaves long edges of every kind on a blob; the changes are flips
-        // (faces changed in place) and vertex removals (faces dropped and moved to other
-        // slots), as a pass makes them.
-        let pts = random_on_surface(&blob(5), 1500, 6);
+    /// The plain method's mesh (one start, no repair) of `n` random points on a blob: it
+    /// has long edges of every kind.
+    pub(in crate::recon) fn plain_blob(n: usize) -> (Mesh, Vec<Point>) {
+        let pts = random_on_surface(&blob(5), n, 6);
         let plain = ReconOptions {
             starts: 1,
             repair: false,
             ..ReconOptions::default()
         };
         let r = reconstruct(&pts, &plain, &Silent).unwrap();
-        let pos = r.mesh.vertices;
+        let mesh = Mesh::from_faces(r.mesh.vertices.len(), &r.mesh.faces).unwrap();
+        (mesh, r.mesh.vertices)
+    }
+
+    #[test]
+    fn the_edges_found_after_a_change_are_those_found_from_scratch() {
+        // The changes are flips (faces changed in place) and vertex removals (faces dropped
+        // and moved to other slots), as a pass makes them.
+        let (mut mesh, pos) = plain_blob(1500);
         let sampling = Sampling::over(&pos);
-        let mut mesh = Mesh::from_faces(pos.len(), &r.mesh.faces).unwrap();
         let targets = [Target::Membrane, Target::Bridge, Target::Stray];
         let mut long = targets.map(|t| Long::find(&mesh, &pos, &sampling, t));
         let mut seen = 0;

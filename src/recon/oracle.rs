@@ -176,35 +176,22 @@ pub fn paranoid_check(mesh: &Mesh, pos: &[Point], stage: &str) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::data::{blob, random_on_surface};
-    use crate::recon::{reconstruct, ReconOptions, Silent};
+    use crate::recon::long_edges::tests::plain_blob;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
 
     #[test]
     fn a_switched_oracle_answers_as_one_built_for_the_mesh_it_switched_to() {
-        let pts = random_on_surface(&blob(5), 400, 6);
-        let plain = ReconOptions {
-            starts: 1,
-            repair: false,
-            ..ReconOptions::default()
-        };
-        let r = reconstruct(&pts, &plain, &Silent).unwrap();
-        let pos = r.mesh.vertices;
-        let base = Mesh::from_faces(pos.len(), &r.mesh.faces).unwrap();
+        let (base, pos) = plain_blob(400);
         // Flips (faces changed in place) and removals (faces dropped and moved to other
         // slots); whether they keep the mesh embedded does not matter to the oracle.
         let mut edited = base.clone();
-        let mut state = 11u64;
-        let mut next = |n: usize| {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 33) as usize % n
-        };
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
         for i in 0..200 {
             let degree_3 = (0..pos.len() as u32).find(|&v| edited.degree(v) == 3);
             match degree_3 {
                 Some(v) if i % 4 == 0 => drop(edited.remove_vertex(v)),
-                _ => drop(edited.flip(next(edited.n_halfedges()) as u32)),
+                _ => drop(edited.flip(rng.gen_range(0..edited.n_halfedges() as u32))),
             }
         }
         assert!(edited.n_faces() < base.n_faces());
