@@ -252,11 +252,10 @@ pub fn reconstruct(
         ..kept_report
     };
 
-    let out = stage(&mut report, "check", || {
-        let out = final_check(&mesh, pos)?;
-        Ok((out, 0, 0))
+    let (out, topology) = stage(&mut report, "check", || {
+        let checked = final_check(&mesh, pos)?;
+        Ok((checked, 0, 0))
     })?;
-    let (out, topology) = out;
     report.vertices = out.vertices.len();
     report.faces = out.faces.len();
     report.genus0_closed_manifold = true;
