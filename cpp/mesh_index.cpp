@@ -45,7 +45,7 @@ void collect_hit(const RTCFilterFunctionNArguments* args) {
 struct BoxQuery {
   const float* boxes;  // per face: lo x y z, hi x y z
   float lo[3], hi[3];
-  std::vector<uint32_t>* hits;
+  rust::Vec<uint32_t>* hits;  // the caller's: no buffer of our own to fill and copy out
 };
 
 bool collect_prim(RTCPointQueryFunctionArguments* args) {
@@ -144,10 +144,9 @@ struct MeshIndex::Impl {
     q.time = 0.f;
     RTCPointQueryContext ctx;
     rtcInitPointQueryContext(&ctx);
-    std::vector<uint32_t> hits;
     // The box grown by the slack that covers the centring's rounding, then rounded
     // outwards: no face whose exact box meets the query box is dropped.
-    BoxQuery box{boxes_.data(), {}, {}, &hits};
+    BoxQuery box{boxes_.data(), {}, {}, &out};
     const double grow = slack_ + 1e-8 * r;
     const double blo[3] = {lo.x, lo.y, lo.z}, bhi[3] = {hi.x, hi.y, hi.z};
     for (int k = 0; k < 3; ++k) {
@@ -155,7 +154,6 @@ struct MeshIndex::Impl {
       box.hi[k] = up(bhi[k] - centre_[k] + grow);
     }
     rtcPointQuery(scene_, &q, &ctx, collect_prim, &box);
-    for (uint32_t f : hits) out.push_back(f);
   }
 
   void segment_query(const P3& a, const P3& b, rust::Vec<uint32_t>& out) const {

@@ -10,7 +10,10 @@
 use cxx::UniquePtr;
 
 use super::ffi::bridge;
-use super::predicates::{first_improper_contact, segment_meets_triangle, Triangle};
+use super::predicates::{
+    exact_meet_improperly, first_improper_contact, segment_meets_triangle, Triangle,
+};
+use super::separation::Separation;
 use super::{p3, KernelError};
 use crate::geometry::morton::space_order;
 use crate::geometry::Point;
@@ -99,24 +102,34 @@ impl MeshIndex {
         // Faces near in space one after the other, so the tree's nodes and the triangles
         // they lead to are in cache (face ids follow insertion, which jumps about).
         let order = space_order(&self.vertices, self.faces.iter().map(|f| f[0]));
+        // Each thread fills one candidate buffer and one list of pairs, and each face's float
+        // filter is set up once for all its candidates: per-face vectors and filters were a
+        // fifth of a 2M-face check.
         let mut pairs: Vec<(u32, u32)> = order
             .into_par_iter()
-            .map(|f| f as u32)
-            .flat_map_iter(|f| {
-                let t = self.triangle(f);
-                let (lo, hi) = t.bounding_box();
-                let mut cands = Vec::new();
-                self.box_candidates(&lo, &hi, &mut cands);
-                cands
-                    .into_iter()
-                    .filter(move |&g| g > f)
-                    .filter(move |&g| {
-                        super::predicates::triangles_meet_improperly(&t, &self.triangle(g))
-                    })
-                    .map(move |g| (f, g))
-                    .collect::<Vec<_>>()
-            })
-            .collect();
+            .fold(
+                || (Vec::new(), Vec::new()),
+                |(mut cands, mut pairs): (Vec<u32>, Vec<(u32, u32)>), f| {
+                    let f = f as u32;
+                    let t = self.triangle(f);
+                    let (lo, hi) = t.bounding_box();
+                    cands.clear();
+                    self.box_candidates(&lo, &hi, &mut cands);
+                    let separation = Separation::for_triangle(&t);
+                    for &g in cands.iter().filter(|&&g| g > f) {
+                        let u = self.triangle(g);
+                        if !separation.plainly_proper(&t, &u) && exact_meet_improperly(&t, &u) {
+                            pairs.push((f, g));
+                        }
+                    }
+                    (cands, pairs)
+                },
+            )
+            .map(|(_, pairs)| pairs)
+            .reduce(Vec::new, |mut a, mut b| {
+                a.append(&mut b);
+                a
+            });
         pairs.sort_unstable();
         pairs
     }
