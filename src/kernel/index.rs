@@ -11,7 +11,7 @@ use cxx::UniquePtr;
 
 use super::ffi::bridge;
 use super::predicates::{
-    exact_meet_improperly, first_improper_contact, segment_meets_triangle, Triangle,
+    first_improper_contact, meets_improperly_with, segment_meets_triangle, Triangle,
 };
 use super::separation::Separation;
 use super::{p3, KernelError};
@@ -117,8 +117,7 @@ impl MeshIndex {
                     self.box_candidates(&lo, &hi, &mut cands);
                     let separation = Separation::for_triangle(&t);
                     for &g in cands.iter().filter(|&&g| g > f) {
-                        let u = self.triangle(g);
-                        if !separation.plainly_proper(&t, &u) && exact_meet_improperly(&t, &u) {
+                        if meets_improperly_with(&separation, &t, &self.triangle(g)) {
                             pairs.push((f, g));
                         }
                     }

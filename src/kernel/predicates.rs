@@ -78,7 +78,13 @@ pub fn segment_meets_triangle(a: &Point, b: &Point, t: &Triangle) -> bool {
 /// Whether `t` and `f` meet anywhere except the vertices and edge they share by id. A
 /// degenerate (collinear) triangle always counts as meeting: it is never a valid face.
 pub fn triangles_meet_improperly(t: &Triangle, f: &Triangle) -> bool {
-    !Separation::for_triangle(t).plainly_proper(t, f) && exact_meet_improperly(t, f)
+    meets_improperly_with(&Separation::for_triangle(t), t, f)
+}
+
+/// [`triangles_meet_improperly`] with `t`'s float filter set up once by a caller that tests
+/// `t` against many triangles.
+pub(super) fn meets_improperly_with(separation: &Separation, t: &Triangle, f: &Triangle) -> bool {
+    !separation.plainly_proper(t, f) && exact_meet_improperly(t, f)
 }
 
 /// [`triangles_meet_improperly`] by CGAL alone, without the float filter.
