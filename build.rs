@@ -40,6 +40,7 @@ fn main() {
         "cpp/openmesh_io.cpp",
         "cpp/baselines_afsr.cpp",
         "cpp/baselines_delaunay.cpp",
+        "cpp/delaunay.cpp",
         "src/kernel/ffi.rs",
     ] {
         println!("cargo:rerun-if-changed={file}");

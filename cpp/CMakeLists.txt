@@ -43,7 +43,8 @@ add_library(carcase_kernel STATIC
   mesh_index.cpp
   openmesh_io.cpp
   baselines_afsr.cpp
-  baselines_delaunay.cpp)
+  baselines_delaunay.cpp
+  delaunay.cpp)
 target_include_directories(carcase_kernel PRIVATE ${CXXBRIDGE_INCLUDE} ${GMP_INCLUDE})
 target_compile_definitions(carcase_kernel PRIVATE CGAL_DISABLE_GMPXX=1 _USE_MATH_DEFINES)
 target_link_libraries(carcase_kernel PRIVATE CGAL::CGAL embree OpenMeshCore)

@@ -15,6 +15,7 @@ struct P3;
 struct Tri;
 struct OmMesh;
 struct SurfaceOut;
+struct CellsOut;
 
 // predicates.cpp ---------------------------------------------------------------------------
 int32_t orient3d(const P3& a, const P3& b, const P3& c, const P3& d);
@@ -52,5 +53,8 @@ void openmesh_write(rust::Str path, rust::Slice<const P3> vertices,
 SurfaceOut advancing_front(rust::Slice<const P3> points);
 SurfaceOut alpha_shape(rust::Slice<const P3> points);
 SurfaceOut convex_hull(rust::Slice<const P3> points);
+
+// delaunay.cpp -----------------------------------------------------------------------------
+CellsOut delaunay_cells(rust::Slice<const P3> points);
 
 }  // namespace carcase

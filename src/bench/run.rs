@@ -186,6 +186,7 @@ pub fn job_args(method: &MethodSpec, input: &Path, output: &Path, report: &Path)
                 Order::Input => "input",
                 Order::Random => "random",
                 Order::Coarse => "coarse",
+                Order::Sculpt => "sculpt",
             };
             a.extend(["--order".into(), order.into()]);
             a.extend(["--seed".into(), o.seed.to_string()]);

@@ -187,6 +187,7 @@ impl MethodKind {
                     Order::Input => "input".to_string(),
                     Order::Random => format!("random{}", o.seed),
                     Order::Coarse => "coarse".to_string(),
+                    Order::Sculpt => "sculpt".to_string(),
                 };
                 let mut s = format!("{}/{opt}/{batch}/{order}", criterion_name(o.criterion));
                 if o.ranking == Ranking::Distance {
@@ -650,10 +651,13 @@ fn parse_recon(keys: &mut Keys) -> Result<ReconOptions, SpecError> {
             "input" => Order::Input,
             "random" => Order::Random,
             "coarse" => Order::Coarse,
+            "sculpt" => Order::Sculpt,
             _ => {
                 return err(
                     &keys.key("order"),
-                    format!("unknown order {c:?}; expected thesis, input, random or coarse"),
+                    format!(
+                        "unknown order {c:?}; expected thesis, input, random, coarse or sculpt"
+                    ),
                 )
             }
         };

@@ -68,6 +68,8 @@ pub enum OrderArg {
     Random,
     /// Coarse to fine (octree levels), straight into the completion.
     Coarse,
+    /// Carved out of the Delaunay tetrahedralisation; what it leaves inside coarse to fine.
+    Sculpt,
 }
 
 impl ReconOptArgs {
@@ -79,6 +81,7 @@ impl ReconOptArgs {
                 OrderArg::Input => Order::Input,
                 OrderArg::Random => Order::Random,
                 OrderArg::Coarse => Order::Coarse,
+                OrderArg::Sculpt => Order::Sculpt,
             },
             seed: self.seed,
             batch: parse_batch(&self.batch)?,

@@ -41,6 +41,14 @@ pub(crate) mod bridge {
         parameter: f64,
     }
 
+    /// A Delaunay tetrahedralisation's finite cells, four entries per cell: the vertex ids
+    /// (positively oriented), and for each the cell across the facet opposite it
+    /// (`u32::MAX`: outside the convex hull).
+    struct CellsOut {
+        cells: Vec<u32>,
+        neighbors: Vec<u32>,
+    }
+
     unsafe extern "C++" {
         include!("carcase/cpp/kernel.h");
 
@@ -62,6 +70,8 @@ pub(crate) mod bridge {
         fn advancing_front(points: &[P3]) -> Result<SurfaceOut>;
         fn alpha_shape(points: &[P3]) -> Result<SurfaceOut>;
         fn convex_hull(points: &[P3]) -> Result<SurfaceOut>;
+
+        fn delaunay_cells(points: &[P3]) -> Result<CellsOut>;
     }
 }
 

@@ -2,6 +2,7 @@
 //! the CGAL baselines, behind safe Rust types. The only module with FFI or `unsafe`.
 
 mod baselines;
+mod delaunay;
 mod ffi;
 mod index;
 mod openmesh;
@@ -9,6 +10,7 @@ mod predicates;
 mod separation;
 
 pub use baselines::{baseline, Baseline, BaselineOutput};
+pub use delaunay::{delaunay, Tetrahedralization, OUTSIDE};
 pub use index::MeshIndex;
 pub use openmesh::{openmesh_read, openmesh_write, OpenMeshView};
 pub use predicates::{
@@ -25,6 +27,9 @@ pub enum KernelError {
     /// OpenMesh could not read or write a file.
     #[error("OpenMesh: {0}")]
     OpenMesh(String),
+    /// CGAL's Delaunay tetrahedralisation failed (all points coplanar).
+    #[error("CGAL Delaunay: {0}")]
+    Delaunay(String),
     /// A CGAL baseline failed (degenerate input, precondition).
     #[error("CGAL {method}: {message}")]
     Baseline {

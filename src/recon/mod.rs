@@ -16,6 +16,7 @@ mod pipeline;
 pub mod progress;
 pub mod reorder;
 mod repair;
+mod sculpt;
 pub mod starts;
 pub mod tetrahedron;
 pub mod visibility;

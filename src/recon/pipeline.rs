@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use crate::geometry::criteria::Criterion;
 use crate::geometry::{IndexedMesh, Point};
-use crate::kernel::MeshIndex;
+use crate::kernel::{delaunay, MeshIndex};
 use crate::mesh::{Mesh, TopologyReport};
 
 use super::carcase::build_carcase;
@@ -17,6 +17,7 @@ use super::oracle::ContactOracle;
 use super::progress::Progress;
 use super::reorder::{coarse_levels, insertion_order, Order};
 use super::repair::{repair, RepairStats};
+use super::sculpt::sculpt;
 use super::starts::{plans, run_all, StartPlan, MAX_STARTS};
 use super::tetrahedron::initial_tetrahedron;
 pub use super::visibility::Ranking;
@@ -289,47 +290,70 @@ fn build(
         depth: plan.insertion_depth,
         ..settings
     };
-    let (tet, faces) = initial_tetrahedron(pos, &order).ok_or(ReconError::Coplanar(pos.len()))?;
-    let mut mesh = Mesh::from_faces(pos.len(), &faces).expect("a tetrahedron is a valid mesh");
-    let mut oracle = ContactOracle::new(&mesh, pos)?;
-    let rest: Vec<u32> = order.iter().copied().filter(|v| !tet.contains(v)).collect();
     let mut flips = FlipSession::default();
-
-    progress.stage("carcase", rest.len() as u64);
-    let batch = match opts.batch {
-        Batch::Size(k) => k,
-        Batch::All => rest.len(),
+    // The sculpted and the coarse-to-fine starts have no thesis carcase: the points they
+    // still hold go through the completion level by level.
+    let levels = matches!(plan.order, Order::Coarse | Order::Sculpt);
+    let (mut mesh, mut oracle, waiting, carcase_points) = if plan.order == Order::Sculpt {
+        progress.stage("carcase", pos.len() as u64);
+        let (mesh, inside) = stage(&mut report, "carcase", || {
+            let tets = delaunay(pos).map_err(|_| ReconError::Coplanar(pos.len()))?;
+            let s = sculpt(pos, &tets);
+            let mesh =
+                Mesh::from_faces(pos.len(), &s.faces).expect("a carved ball's surface is a mesh");
+            let placed = (pos.len() - s.inside.len()) as u64;
+            Ok(((mesh, s.inside), 1, placed))
+        })?;
+        let oracle = ContactOracle::new(&mesh, pos)?;
+        let placed = pos.len() - inside.len();
+        (mesh, oracle, inside, placed)
+    } else {
+        let (tet, faces) =
+            initial_tetrahedron(pos, &order).ok_or(ReconError::Coplanar(pos.len()))?;
+        let mut mesh = Mesh::from_faces(pos.len(), &faces).expect("a tetrahedron is a valid mesh");
+        let mut oracle = ContactOracle::new(&mesh, pos)?;
+        let rest: Vec<u32> = order.iter().copied().filter(|v| !tet.contains(v)).collect();
+        progress.stage("carcase", rest.len() as u64);
+        let batch = match opts.batch {
+            Batch::Size(k) => k,
+            Batch::All => rest.len(),
+        };
+        let waiting = stage(&mut report, "carcase", || {
+            if levels {
+                // Coarse to fine needs no carcase: every level goes straight to the completion.
+                return Ok((rest.clone(), 0, 0));
+            }
+            let (w, rounds) = build_carcase(
+                &mut mesh,
+                pos,
+                &mut oracle,
+                tet[0],
+                &rest,
+                batch,
+                insertion,
+                ranking,
+                &mut flips,
+                progress,
+            )?;
+            let placed = (rest.len() - w.len()) as u64;
+            Ok((w, rounds, placed))
+        })?;
+        let placed = rest.len() - waiting.len();
+        (mesh, oracle, waiting, placed)
     };
-    let coarse = plan.order == Order::Coarse;
-    let waiting = stage(&mut report, "carcase", || {
-        if coarse {
-            // Coarse to fine needs no carcase: every level goes straight to the completion.
-            return Ok((rest.clone(), 0, 0));
-        }
-        let (w, rounds) = build_carcase(
-            &mut mesh,
-            pos,
-            &mut oracle,
-            tet[0],
-            &rest,
-            batch,
-            insertion,
-            ranking,
-            &mut flips,
-            progress,
-        )?;
-        let placed = (rest.len() - w.len()) as u64;
-        Ok((w, rounds, placed))
-    })?;
-    report.carcase_points = rest.len() - waiting.len();
+    report.carcase_points = carcase_points;
     report.completion_points = waiting.len();
 
     progress.stage("completion", waiting.len() as u64);
     let n_wait = waiting.len() as u64;
-    let groups = if coarse {
+    let groups = if levels {
+        let mut wait = vec![false; pos.len()];
+        for &v in &waiting {
+            wait[v as usize] = true;
+        }
         coarse_levels(pos, opts.seed)
             .into_iter()
-            .map(|l| l.into_iter().filter(|v| !tet.contains(v)).collect())
+            .map(|l| l.into_iter().filter(|&v| wait[v as usize]).collect())
             .collect()
     } else {
         vec![waiting]
@@ -341,7 +365,7 @@ fn build(
             &mut oracle,
             groups,
             // The coarse order's rounds are its insertion batches.
-            if coarse { insertion } else { settings },
+            if levels { insertion } else { settings },
             ranking,
             &mut flips,
             progress,

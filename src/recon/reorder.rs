@@ -26,6 +26,9 @@ pub enum Order {
     /// Coarse to fine: levels of an octree over the bounding box, one point per cell and
     /// level, so every prefix of the order covers the whole object evenly.
     Coarse,
+    /// No insertion path: the carcase is carved out of the Delaunay tetrahedralisation
+    /// (`super::sculpt`), and the points it leaves inside go in coarse to fine.
+    Sculpt,
 }
 
 /// The points grouped coarse to fine: group `l` holds one not yet chosen point per occupied
@@ -99,7 +102,7 @@ pub fn insertion_order(points: &[Point], order: Order, seed: u64) -> Vec<u32> {
     let n = points.len() as u32;
     match order {
         Order::Input => (0..n).collect(),
-        Order::Coarse => coarse_levels(points, seed).concat(),
+        Order::Coarse | Order::Sculpt => coarse_levels(points, seed).concat(),
         Order::Random => {
             let mut v: Vec<u32> = (0..n).collect();
             v.shuffle(&mut rand_chacha::ChaCha8Rng::seed_from_u64(seed));

@@ -4,9 +4,10 @@
 //! nothing but the path move single results by large factors in both directions: the order
 //! the points go in (the thesis' sweep away from v*, or coarse to fine), how deep MEFA
 //! searches after each insertion batch, and how a point ranks the visible faces of one kind
-//! (summed distance to the corners, or distance to the face). The criterion's energy tells
-//! the good path from the bad without the true surface (README, "Four starts"), so the
-//! starts are four such paths, the user's own options first.
+//! (summed distance to the corners, or distance to the face), or whether there is a path at
+//! all (the carcase carved out of the Delaunay tetrahedralisation, `super::sculpt`). The
+//! criterion's energy tells the good result from the bad without the true surface (README,
+//! "Four starts"), so the starts are four such ways, the user's own options first.
 
 use std::time::Instant;
 
@@ -19,12 +20,13 @@ use super::visibility::Ranking;
 /// Most starts a reconstruction runs.
 pub const MAX_STARTS: usize = 4;
 
-/// The MEFA depths after each insertion batch of the two coarse-to-fine starts: shallow, and
-/// none (EFA). On the 37 inputs of the three CGAL suites, one start each, coarse to fine
-/// with depth 2 during insertion and the full depth only in the final pass was closer to
-/// the true surface than with the full depth throughout on 7 and farther on 3, and 1.1×
-/// faster (1.5× on a 100k sphere, at the same final energy).
-pub const COARSE_INSERTION_DEPTHS: [usize; 2] = [2, 1];
+/// The MEFA depth after each insertion round of the starts without a thesis carcase (coarse
+/// to fine, and the points a sculpted carcase left inside). On the 37 inputs of the three
+/// CGAL suites, one start each, coarse to fine with depth 2 during insertion and the full
+/// depth only in the final pass was closer to the true surface than with the full depth
+/// throughout on 7 and farther on 3, and 1.1× faster (1.5× on a 100k sphere, at the same
+/// final energy).
+pub const SHALLOW_INSERTION_DEPTH: usize = 2;
 
 /// What one start chooses; everything else is the user's options.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -52,23 +54,22 @@ impl StartPlan {
 }
 
 /// The first `opts.starts` plans: the user's order and depth with their ranking, then with
-/// the other ranking, then coarse to fine with shallow flips during insertion, then with
-/// none. A plan that would repeat an earlier run is left out, so `--order coarse` runs three
-/// coarse starts (shallow with both rankings, then EFA), the fastest set of the measured
-/// ones within one input of the best.
+/// the other ranking, then coarse to fine and the sculpted carcase, both with shallow flips
+/// during insertion. A plan that would repeat an earlier run is left out, so `--order
+/// coarse` and `--order sculpt` run three starts.
 ///
 /// Chosen by running every candidate start alone on the 37 inputs of the three CGAL suites
-/// and reading off which start the energy would keep in each set (README, "Four starts"):
-/// against the thesis order at carcase depths 4 and 2 with both rankings, this set has one
-/// more input within AFSR's distance, a lower geometric mean distance, and 0.84 of the time.
+/// and reading off which start the energy would keep in each set (README, "Four starts" and
+/// "The sculpted start"): the sculpted start took the place of coarse to fine with EFA
+/// alone, for one more input within AFSR's distance and a fraction of that start's time.
 pub fn plans(opts: &ReconOptions) -> Vec<StartPlan> {
     let other = match opts.ranking {
         Ranking::Spread => Ranking::Distance,
         Ranking::Distance => Ranking::Spread,
     };
-    // Coarse to fine inserts with shallow flips whoever asks for it (measured above).
+    // The starts without a thesis carcase insert with shallow flips whoever asks for them.
     let user_depth = match opts.order {
-        Order::Coarse => opts.mefa_depth.min(COARSE_INSERTION_DEPTHS[0]),
+        Order::Coarse | Order::Sculpt => opts.mefa_depth.min(SHALLOW_INSERTION_DEPTH),
         _ => opts.mefa_depth,
     };
     let user = |ranking| StartPlan {
@@ -76,14 +77,17 @@ pub fn plans(opts: &ReconOptions) -> Vec<StartPlan> {
         insertion_depth: user_depth,
         ranking,
     };
-    let coarse = |insertion_depth| StartPlan {
-        order: Order::Coarse,
-        insertion_depth,
+    let shallow = |order| StartPlan {
+        order,
+        insertion_depth: SHALLOW_INSERTION_DEPTH,
         ranking: opts.ranking,
     };
-    let all = [user(opts.ranking), user(other)]
-        .into_iter()
-        .chain(COARSE_INSERTION_DEPTHS.map(coarse));
+    let all = [
+        user(opts.ranking),
+        user(other),
+        shallow(Order::Coarse),
+        shallow(Order::Sculpt),
+    ];
     let mut plans: Vec<StartPlan> = Vec::new();
     for plan in all {
         if !plans
@@ -151,21 +155,21 @@ mod tests {
     }
 
     #[test]
-    fn plans_vary_ranking_then_order_and_depth_and_never_repeat() {
-        use Order::{Coarse, Thesis};
+    fn plans_vary_ranking_then_order_and_never_repeat() {
+        use Order::{Coarse, Sculpt, Thesis};
         use Ranking::{Distance, Spread};
         let all = plans(&opts(4, Thesis, Optimizer::Mefa, 4));
         let want = [
             plan(Thesis, 4, Spread),
             plan(Thesis, 4, Distance),
             plan(Coarse, 2, Spread),
-            plan(Coarse, 1, Spread),
+            plan(Sculpt, 2, Spread),
         ];
         assert_eq!(all, want);
         for n in 1..=4 {
             assert_eq!(plans(&opts(n, Thesis, Optimizer::Mefa, 4)), want[..n]);
         }
-        // The user's ranking leads, and the coarse starts take it.
+        // The user's ranking leads, and the shallow starts take it.
         let distance = ReconOptions {
             ranking: Distance,
             ..opts(4, Order::Random, Optimizer::Mefa, 3)
@@ -176,38 +180,41 @@ mod tests {
                 plan(Order::Random, 3, Distance),
                 plan(Order::Random, 3, Spread),
                 plan(Coarse, 2, Distance),
-                plan(Coarse, 1, Distance)
+                plan(Sculpt, 2, Distance)
             ]
         );
-        // Coarse to fine asked for inserts shallow too, and its third start is a repeat.
-        assert_eq!(
-            plans(&opts(4, Coarse, Optimizer::Mefa, 4)),
-            [
-                plan(Coarse, 2, Spread),
-                plan(Coarse, 2, Distance),
-                plan(Coarse, 1, Spread)
-            ]
-        );
+        // Coarse to fine or sculpted, asked for, inserts shallow too, and one of the
+        // shallow starts is then a repeat.
+        let coarse = [
+            plan(Coarse, 2, Spread),
+            plan(Coarse, 2, Distance),
+            plan(Sculpt, 2, Spread),
+        ];
+        let sculpt = [
+            plan(Sculpt, 2, Spread),
+            plan(Sculpt, 2, Distance),
+            plan(Coarse, 2, Spread),
+        ];
+        assert_eq!(plans(&opts(4, Coarse, Optimizer::Mefa, 4)), coarse);
+        assert_eq!(plans(&opts(4, Sculpt, Optimizer::Mefa, 4)), sculpt);
         // A depth the optimiser does not reach repeats a run, and is left out.
         let repeats: [(ReconOptions, &[StartPlan]); 3] = [
             (
-                opts(4, Coarse, Optimizer::Mefa, 2),
+                opts(4, Coarse, Optimizer::Mefa, 1),
                 &[
-                    plan(Coarse, 2, Spread),
-                    plan(Coarse, 2, Distance),
                     plan(Coarse, 1, Spread),
+                    plan(Coarse, 1, Distance),
+                    plan(Sculpt, 2, Spread),
                 ],
             ),
-            (
-                opts(4, Coarse, Optimizer::Efa, 4),
-                &[plan(Coarse, 2, Spread), plan(Coarse, 2, Distance)],
-            ),
+            (opts(4, Sculpt, Optimizer::Efa, 4), &sculpt),
             (
                 opts(4, Thesis, Optimizer::Efa, 4),
                 &[
                     plan(Thesis, 4, Spread),
                     plan(Thesis, 4, Distance),
                     plan(Coarse, 2, Spread),
+                    plan(Sculpt, 2, Spread),
                 ],
             ),
         ];
