@@ -96,7 +96,7 @@ fn reconstructs_the_shipped_dumbbell_slices() {
             ("thesis", 4, "spread"),
             ("thesis", 4, "distance"),
             ("coarse", 2, "spread"),
-            ("coarse", 1, "spread")
+            ("sculpt", 2, "spread")
         ]
     );
     let kept = &starts[r["kept_start"].as_u64().unwrap() as usize];
@@ -109,6 +109,16 @@ fn reconstructs_the_shipped_dumbbell_slices() {
     assert_eq!(single["starts"][0]["order"], "thesis");
     assert_eq!(single["starts"][0]["insertion_depth"], 4);
     assert_eq!(single["starts"][0]["ranking"], "spread");
+    // The sculpted carcase alone: carved out of the Delaunay tetrahedralisation, it holds
+    // most points before the completion sees any.
+    let sculpted = assert_reconstructs(&input, 2172, &["--order", "sculpt", "--starts", "1"]);
+    assert_eq!(sculpted["starts"][0]["order"], "sculpt");
+    let carcase = &sculpted["stages"][1];
+    assert_eq!(carcase["name"], "carcase", "{sculpted}");
+    assert!(
+        carcase["placed"].as_u64().unwrap() > 2172 * 9 / 10,
+        "{sculpted}"
+    );
 }
 
 #[test]
@@ -131,6 +141,11 @@ fn reconstructs_spheres_and_ellipsoids_with_every_criterion() {
         &["--order", "coarse", "--ranking", "distance"],
     );
     assert_reconstructs(&sphere, 1000, &["--order", "input", "--batch", "1"]);
+    assert_reconstructs(
+        &ellipsoid,
+        800,
+        &["--order", "sculpt", "--criterion", "tight", "--starts", "2"],
+    );
 }
 
 #[test]

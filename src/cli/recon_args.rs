@@ -16,8 +16,10 @@ use super::reconstruct::FlipArgs;
 #[derive(Args, Clone)]
 pub struct ReconOptArgs {
     /// Insertion order: thesis (v* = an end of the diameter, then by decreasing distance
-    /// from v*), input, random, or coarse (octree levels, coarse to fine, no carcase, at most
-    /// 2 flips deep while inserting; its three starts take about half the default's time).
+    /// from v*), input, random, coarse (octree levels, coarse to fine, no carcase, at most
+    /// 2 flips deep while inserting), or sculpt (the carcase carved out of the Delaunay
+    /// tetrahedralisation, the points it leaves inside coarse to fine; the fastest, with
+    /// --starts 1 about a tenth of the default's time).
     #[arg(long, value_enum, default_value = "thesis")]
     pub order: OrderArg,
     /// Seed for --order random.
@@ -41,9 +43,8 @@ pub struct ReconOptArgs {
     pub no_repair: bool,
     /// Independent reconstructions, run two at a time, the one of lowest energy kept: 1 is
     /// the thesis' single run; then the other --ranking, then coarse to fine (--order
-    /// coarse) optimised at most 2 flips deep while inserting, then with EFA alone while
-    /// inserting (different paths, often a much better result; on a 100k sphere 4 take 1.7
-    /// times the time of 1, 2 take 1.2 times).
+    /// coarse) and the sculpted carcase (--order sculpt), both optimised at most 2 flips
+    /// deep while inserting (different paths, often a much better result).
     #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u8).range(1..=4))]
     pub starts: u8,
 }

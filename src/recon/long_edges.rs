@@ -78,6 +78,12 @@ impl Sampling {
         self.spacing[v as usize]
     }
 
+    /// The length beyond which an edge from `a` to `b` is long: `LONG` times the coarser
+    /// local spacing of its ends.
+    pub(super) fn long_beyond(&self, a: VertexId, b: VertexId) -> f64 {
+        LONG * self.spacing(a).max(self.spacing(b))
+    }
+
     /// `v`'s nearest points, `v` itself among them.
     pub(super) fn near(&self, v: VertexId) -> &[u32] {
         let from = v as usize * self.stride;
@@ -200,7 +206,7 @@ fn excess(
     let (a, b) = (mesh.origin(h), mesh.target(h));
     let (pa, pb) = (pos[a as usize], pos[b as usize]);
     let len = (pa - pb).norm();
-    let excess = len - LONG * sampling.spacing(a).max(sampling.spacing(b));
+    let excess = len - sampling.long_beyond(a, b);
     if excess <= 0.0 {
         return None;
     }

@@ -11,6 +11,7 @@ use crate::mesh::{Mesh, TopologyReport};
 
 use super::carcase::build_carcase;
 use super::completion::complete;
+use super::long_edges::Sampling;
 use super::merge::merge_points;
 use super::optimize::{optimize, FlipSession, FlipStats, OptimizeSettings, Optimizer};
 use super::oracle::ContactOracle;
@@ -298,7 +299,7 @@ fn build(
         progress.stage("carcase", pos.len() as u64);
         let (mesh, inside) = stage(&mut report, "carcase", || {
             let tets = delaunay(pos).map_err(|_| ReconError::Coplanar(pos.len()))?;
-            let s = sculpt(pos, &tets);
+            let s = sculpt(pos, &tets, &Sampling::over(pos));
             let mesh =
                 Mesh::from_faces(pos.len(), &s.faces).expect("a carved ball's surface is a mesh");
             let placed = (pos.len() - s.inside.len()) as u64;

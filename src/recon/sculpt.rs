@@ -28,13 +28,17 @@ use std::collections::BinaryHeap;
 
 use rustc_hash::FxHashMap;
 
+use super::long_edges::Sampling;
 use crate::geometry::Point;
 use crate::kernel::{Tetrahedralization, OUTSIDE};
 
-/// How much longer than the surface edge it replaces the edge a two-facet removal uncovers
-/// may be. With 1 (only shorter) the carving stalled on the dumb-bell's neck with 666 faces
-/// over half its length left; with 1.5 it reached every point there and on the 37 inputs
-/// of the CGAL suites (README, "The sculpted start"); a one-facet removal must still shorten.
+/// How much longer than a long surface edge (in repair's sense, [`Sampling::long_beyond`])
+/// the edge a two-facet removal uncovers in its place may be. With 1 (only shorter) the
+/// carving stalled on the dumb-bell's neck with 666 faces over half its length left; with
+/// 1.5 it reached every point there. At the sampling's own scale a removal must shorten: a
+/// 100k sample of the polyhedral test sphere, whose points lie a rounding error off its
+/// flat facets, folded everywhere with 1.5 (energy 1,292 before the optimisation, against
+/// 116 with 1), and so does a one-facet removal, or the carving would tunnel.
 const FLIP_STRETCH: f64 = 1.5;
 
 /// The carved surface and the points it left inside.
@@ -46,9 +50,10 @@ pub struct Sculpted {
     pub inside: Vec<u32>,
 }
 
-/// Carves `tets` (the Delaunay tetrahedralisation of `pos`) as described above.
-pub fn sculpt(pos: &[Point], tets: &Tetrahedralization) -> Sculpted {
-    let mut carver = Carver::new(pos, tets);
+/// Carves `tets` (the Delaunay tetrahedralisation of `pos`, whose local spacing `sampling`
+/// measures) as described above.
+pub(super) fn sculpt(pos: &[Point], tets: &Tetrahedralization, sampling: &Sampling) -> Sculpted {
+    let mut carver = Carver::new(pos, tets, sampling);
     carver.carve();
     carver.finish()
 }
@@ -95,6 +100,7 @@ impl PartialOrd for Candidate {
 struct Carver<'a> {
     pos: &'a [Point],
     tets: &'a Tetrahedralization,
+    sampling: &'a Sampling,
     solid: Vec<bool>,
     /// Surface facets at each vertex.
     at_vertex: Vec<u32>,
@@ -106,11 +112,12 @@ struct Carver<'a> {
 }
 
 impl<'a> Carver<'a> {
-    fn new(pos: &'a [Point], tets: &'a Tetrahedralization) -> Self {
+    fn new(pos: &'a [Point], tets: &'a Tetrahedralization, sampling: &'a Sampling) -> Self {
         let n_cells = tets.cells.len();
         let mut carver = Carver {
             pos,
             tets,
+            sampling,
             solid: vec![true; n_cells],
             at_vertex: vec![0; pos.len()],
             at_edge: FxHashMap::default(),
@@ -173,8 +180,12 @@ impl<'a> Carver<'a> {
             return None;
         }
         let cell = &self.tets.cells[c];
-        let open: Vec<usize> = (0..4).filter(|&i| self.on_surface(c, i)).collect();
-        match open[..] {
+        let (mut open, mut n_open) = ([0; 4], 0);
+        for i in (0..4).filter(|&i| self.on_surface(c, i)) {
+            open[n_open] = i;
+            n_open += 1;
+        }
+        match open[..n_open] {
             [i] => {
                 let d = cell[i];
                 if self.at_vertex[d as usize] > 0 {
@@ -192,15 +203,18 @@ impl<'a> Carver<'a> {
                 if self.at_edge.contains_key(&edge_key(c_, d)) {
                     return None;
                 }
-                let [a, b] = [0, 1, 2, 3]
-                    .into_iter()
-                    .filter(|&k| k != i && k != j)
-                    .map(|k| cell[k])
-                    .collect::<Vec<_>>()[..]
-                else {
+                let mut shared = (0..4).filter(|&k| k != i && k != j).map(|k| cell[k]);
+                let (a, b) = (shared.next(), shared.next());
+                let (Some(a), Some(b)) = (a, b) else {
                     unreachable!("a cell has four vertices")
                 };
-                if self.len(c_, d) >= FLIP_STRETCH * self.len(a, b) {
+                let replaced = self.len(a, b);
+                let stretch = if replaced > self.sampling.long_beyond(a, b) {
+                    FLIP_STRETCH
+                } else {
+                    1.0
+                };
+                if self.len(c_, d) >= stretch * replaced {
                     return None;
                 }
                 Some(
@@ -303,7 +317,7 @@ mod tests {
     }
 
     fn carve(pos: &[Point]) -> Sculpted {
-        sculpt(pos, &delaunay(pos).unwrap())
+        sculpt(pos, &delaunay(pos).unwrap(), &Sampling::over(pos))
     }
 
     #[test]
@@ -392,7 +406,7 @@ mod tests {
             distinct.sort_by(|a, b| a.coords.as_slice().partial_cmp(b.coords.as_slice()).unwrap());
             distinct.dedup();
             let Ok(t) = delaunay(&distinct) else { return Ok(()) };
-            let s = sculpt(&distinct, &t);
+            let s = sculpt(&distinct, &t, &Sampling::over(&distinct));
             assert_valid(&distinct, &s);
         }
     }
