@@ -1,7 +1,8 @@
 // The C++ side of carcase's geometry kernel, called from Rust through the cxx bridge in
-// src/kernel/ffi.rs. Exact predicates come from CGAL's Epick kernel; candidate searches from
-// Embree 3; the half-edge IO cross-check from OpenMesh; the reconstruction baselines from
-// CGAL. Every function that can throw is declared `-> Result` on the Rust side.
+// src/kernel/ffi.rs. Exact predicates and the Delaunay tetrahedralisation come from CGAL's
+// Epick kernel; candidate searches from Embree 3; the half-edge IO cross-check from
+// OpenMesh; the reconstruction baselines from CGAL. Every function that can throw is
+// declared `-> Result` on the Rust side.
 #pragma once
 
 #include <cstdint>

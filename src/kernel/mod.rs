@@ -1,5 +1,6 @@
-//! The geometry kernel: exact predicates (CGAL), candidate search (Embree), OpenMesh IO and
-//! the CGAL baselines, behind safe Rust types. The only module with FFI or `unsafe`.
+//! The geometry kernel: exact predicates and the Delaunay tetrahedralisation (CGAL), candidate
+//! search (Embree), OpenMesh IO and the CGAL baselines, behind safe Rust types. The only
+//! module with FFI or `unsafe`.
 
 mod baselines;
 mod delaunay;

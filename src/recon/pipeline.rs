@@ -1,6 +1,7 @@
 //! The whole reconstruction (thesis alg. 8.2.6 with the improvements noted in each stage):
-//! merge duplicates → reorder → tetrahedron → carcase → completion → final optimisation →
-//! an independent from-scratch check of the result before anyone sees it.
+//! merge duplicates → reorder → tetrahedron → carcase (or one carved out of the Delaunay
+//! tetrahedralisation) → completion → final optimisation → repair → an independent
+//! from-scratch check of the result before anyone sees it.
 
 use std::time::Instant;
 
@@ -298,12 +299,9 @@ fn build(
     let (mut mesh, mut oracle, waiting, carcase_points) = if plan.order == Order::Sculpt {
         progress.stage("carcase", pos.len() as u64);
         let (mesh, inside) = stage(&mut report, "carcase", || {
-            let tets = delaunay(pos).map_err(|_| ReconError::Coplanar(pos.len()))?;
-            let s = sculpt(pos, &tets, &Sampling::over(pos));
-            let mesh =
-                Mesh::from_faces(pos.len(), &s.faces).expect("a carved ball's surface is a mesh");
-            let placed = (pos.len() - s.inside.len()) as u64;
-            Ok(((mesh, s.inside), 1, placed))
+            let (mesh, inside) = sculpted_carcase(pos)?;
+            let placed = (pos.len() - inside.len()) as u64;
+            Ok(((mesh, inside), 1, placed))
         })?;
         let oracle = ContactOracle::new(&mesh, pos)?;
         let placed = pos.len() - inside.len();
@@ -392,6 +390,15 @@ fn build(
     report.flips = flips.stats;
 
     Ok((mesh, report))
+}
+
+/// The carcase carved out of the Delaunay tetrahedralisation ([`super::sculpt`]), and the
+/// points it left inside.
+fn sculpted_carcase(pos: &[Point]) -> Result<(Mesh, Vec<u32>), ReconError> {
+    let tets = delaunay(pos).map_err(|_| ReconError::Coplanar(pos.len()))?;
+    let s = sculpt(pos, &tets, &Sampling::over(pos));
+    let mesh = Mesh::from_faces(pos.len(), &s.faces).expect("a carved ball's surface is a mesh");
+    Ok((mesh, s.inside))
 }
 
 /// What optimising an existing mesh did.
