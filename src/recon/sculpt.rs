@@ -35,10 +35,10 @@ use crate::kernel::{Tetrahedralization, OUTSIDE};
 /// How much longer than a long surface edge (in repair's sense, [`Sampling::long_beyond`])
 /// the edge a two-facet removal uncovers in its place may be. With 1 (only shorter) the
 /// carving stalled on the dumb-bell's neck with 666 faces over half its length left; with
-/// 1.5 it reached every point there. At the sampling's own scale a removal must shorten: a
+/// 1.5 it reached every point there. Across shorter edges a two-facet removal must shorten,
+/// as a one-facet removal always must (or the carving would tunnel): with 1.5 there too, a
 /// 100k sample of the polyhedral test sphere, whose points lie a rounding error off its
-/// flat facets, folded everywhere with 1.5 (energy 1,292 before the optimisation, against
-/// 116 with 1), and so does a one-facet removal, or the carving would tunnel.
+/// flat facets, folded everywhere (energy 1,292 before the optimisation, against 116).
 const FLIP_STRETCH: f64 = 1.5;
 
 /// The carved surface and the points it left inside.
@@ -236,7 +236,10 @@ impl<'a> Carver<'a> {
         while self.buried > 0 {
             let Some(top) = self.heap.pop() else { break };
             let c = top.cell as usize;
-            // An entry whose rank changed was offered again when it changed.
+            // An entry whose rank changed was offered again when it changed (only a
+            // neighbour's removal changes it). A cell refused because its edge was on the
+            // surface is not offered again when the edge leaves it: a chance missed, never
+            // a wrong removal, since every pop checks again.
             if self.rank(c) != Some(top.length) {
                 continue;
             }
