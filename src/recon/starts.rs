@@ -61,7 +61,8 @@ impl StartPlan {
 /// Chosen by running every candidate start alone on the 37 inputs of the three CGAL suites
 /// and reading off which start the energy would keep in each set (README, "Four starts" and
 /// "The sculpted start"): the sculpted start took the place of coarse to fine with EFA
-/// alone, for one more input within AFSR's distance and a fraction of that start's time.
+/// alone, for two more inputs within AFSR's distance (28), a lower geometric mean distance
+/// and a fraction of that start's time.
 pub fn plans(opts: &ReconOptions) -> Vec<StartPlan> {
     let other = match opts.ranking {
         Ranking::Spread => Ranking::Distance,
