@@ -3,6 +3,7 @@
 //! tetrahedralisation) → completion → final optimisation → repair → an independent
 //! from-scratch check of the result before anyone sees it.
 
+use std::sync::OnceLock;
 use std::time::Instant;
 
 use crate::geometry::criteria::Criterion;
@@ -209,7 +210,10 @@ pub fn reconstruct(
     let plans = plans(opts);
     let mut best: Option<(usize, Mesh, ReconReport)> = None;
     let mut first_error = None;
-    let build_one = |plan, progress: &dyn Progress| build(&pos, opts, plan, progress);
+    // The local spacing depends on the points alone: found once, by the first start that
+    // needs it (the sculpted carcase, or repair), for all.
+    let sampling = OnceLock::new();
+    let build_one = |plan, progress: &dyn Progress| build(&pos, &sampling, opts, plan, progress);
     // Only the best mesh so far is kept, so memory holds at most three starts' meshes.
     run_all(&plans, progress, build_one, |i, result, seconds| {
         let mut start = StartReport {
@@ -274,6 +278,7 @@ pub fn reconstruct(
 /// `plan` says) → final optimisation → repair, on the merged points `pos`.
 fn build(
     pos: &[Point],
+    sampling: &OnceLock<Sampling>,
     opts: &ReconOptions,
     plan: StartPlan,
     progress: &dyn Progress,
@@ -285,21 +290,28 @@ fn build(
         depth: opts.mefa_depth,
     };
     let ranking = plan.ranking;
-    let order = stage(&mut report, "reorder", || {
-        Ok((insertion_order(pos, plan.order, opts.seed), 0, 0))
+    // The sculpted and the coarse-to-fine starts have no thesis carcase: the points they
+    // still hold go through the completion level by level, so the levels are kept.
+    let levels = matches!(plan.order, Order::Coarse | Order::Sculpt);
+    let (order, coarse) = stage(&mut report, "reorder", || {
+        let r = if levels {
+            let l = coarse_levels(pos, opts.seed);
+            (l.concat(), l)
+        } else {
+            (insertion_order(pos, plan.order, opts.seed), Vec::new())
+        };
+        Ok((r, 0, 0))
     })?;
     let insertion = OptimizeSettings {
         depth: plan.insertion_depth,
         ..settings
     };
     let mut flips = FlipSession::default();
-    // The sculpted and the coarse-to-fine starts have no thesis carcase: the points they
-    // still hold go through the completion level by level.
-    let levels = matches!(plan.order, Order::Coarse | Order::Sculpt);
     let (mut mesh, mut oracle, waiting, carcase_points) = if plan.order == Order::Sculpt {
         progress.stage("carcase", pos.len() as u64);
         let (mesh, inside) = stage(&mut report, "carcase", || {
-            let (mesh, inside) = sculpted_carcase(pos)?;
+            let sampling = sampling.get_or_init(|| Sampling::over(pos));
+            let (mesh, inside) = sculpted_carcase(pos, sampling)?;
             let placed = (pos.len() - inside.len()) as u64;
             Ok(((mesh, inside), 1, placed))
         })?;
@@ -350,7 +362,7 @@ fn build(
         for &v in &waiting {
             wait[v as usize] = true;
         }
-        coarse_levels(pos, opts.seed)
+        coarse
             .into_iter()
             .map(|l| l.into_iter().filter(|&v| wait[v as usize]).collect())
             .collect()
@@ -382,7 +394,8 @@ fn build(
     })?;
     if opts.repair {
         report.repair = stage(&mut report, "repair", || {
-            let r = repair(&mut mesh, pos, &mut oracle, settings, &mut flips)?;
+            let sampling = sampling.get_or_init(|| Sampling::over(pos));
+            let r = repair(&mut mesh, pos, sampling, &mut oracle, settings, &mut flips)?;
             Ok((r, r.passes, r.reinserted))
         })?;
     }
@@ -394,9 +407,9 @@ fn build(
 
 /// The carcase carved out of the Delaunay tetrahedralisation ([`super::sculpt`]), and the
 /// points it left inside.
-fn sculpted_carcase(pos: &[Point]) -> Result<(Mesh, Vec<u32>), ReconError> {
+fn sculpted_carcase(pos: &[Point], sampling: &Sampling) -> Result<(Mesh, Vec<u32>), ReconError> {
     let tets = delaunay(pos).map_err(|_| ReconError::Coplanar(pos.len()))?;
-    let s = sculpt(pos, &tets, &Sampling::over(pos));
+    let s = sculpt(pos, &tets, sampling);
     let mesh = Mesh::from_faces(pos.len(), &s.faces).expect("a carved ball's surface is a mesh");
     Ok((mesh, s.inside))
 }

@@ -229,18 +229,18 @@ fn fronts(sampling: &Sampling, removed: &[VertexId]) -> Vec<Vec<u32>> {
 /// shorten the long edges without raising the energy: membranes, then hanging pieces and
 /// bridges (in the better of two orders), then stray points, each with its own budget, so
 /// passes refused over one kind never use up another's.
-pub fn repair(
+pub(super) fn repair(
     mesh: &mut Mesh,
     pos: &[Point],
+    sampling: &Sampling,
     oracle: &mut ContactOracle,
     settings: OptimizeSettings,
     flips: &mut FlipSession,
 ) -> Result<RepairStats, ReconError> {
-    let sampling = Sampling::over(pos);
     let mut out = RepairStats::default();
     let ctx = Context {
         pos,
-        sampling: &sampling,
+        sampling,
         settings,
     };
     let membranes = ctx.repair_kind(mesh, oracle, flips, Target::Membrane, &mut out)?;
