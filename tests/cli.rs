@@ -76,7 +76,8 @@ fn assert_reconstructs(input: &Path, distinct: usize, extra: &[&str]) -> serde_j
 fn reconstructs_the_shipped_dumbbell_slices() {
     let input = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/dumbbell-slices.xyz");
     let r = assert_reconstructs(&input, 2172, &[]);
-    // Four starts by default; the kept one has the lowest energy and is the one reported.
+    // Four starts by default on 2,172 points; the kept one has the lowest energy and is the
+    // one reported.
     let starts = r["starts"].as_array().unwrap();
     assert_eq!(starts.len(), 4, "{r}");
     let plans: Vec<(&str, u64, &str)> = starts
@@ -119,6 +120,19 @@ fn reconstructs_the_shipped_dumbbell_slices() {
         carcase["placed"].as_u64().unwrap() > 2172 * 9 / 10,
         "{sculpted}"
     );
+}
+
+#[test]
+fn a_large_input_runs_the_sculpted_start_alone_by_default() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("sphere20k.xyz");
+    write_xyz(&input, &fibonacci(20_000, [1.0, 1.5, 2.0]));
+    let r = assert_reconstructs(&input, 20_000, &[]);
+    assert_eq!(r["options"]["starts"], "auto", "{r}");
+    let starts = r["starts"].as_array().unwrap();
+    assert_eq!(starts.len(), 1, "{r}");
+    assert_eq!(starts[0]["order"], "sculpt");
+    assert_eq!(starts[0]["energy"], r["energy_after"]);
 }
 
 #[test]

@@ -21,7 +21,7 @@ use super::render::{render, write_png};
 use super::spec::{criterion_name, MethodKind, MethodSpec, Suite};
 use crate::eval::evaluate;
 use crate::io;
-use crate::recon::{Batch, Optimizer, Order, Ranking};
+use crate::recon::{Batch, Optimizer, Order, Ranking, Starts};
 
 /// How to run a suite.
 #[derive(Clone, Debug)]
@@ -196,7 +196,9 @@ pub fn job_args(method: &MethodSpec, input: &Path, output: &Path, report: &Path)
             if !o.repair {
                 a.push("--no-repair".into());
             }
-            a.extend(["--starts".into(), o.starts.to_string()]);
+            if let Starts::Count(n) = o.starts {
+                a.extend(["--starts".into(), n.to_string()]);
+            }
             a
         }
         _ => vec![

@@ -29,7 +29,7 @@ use std::fmt;
 
 use crate::data::Axis;
 use crate::geometry::criteria::Criterion;
-use crate::recon::{Batch, Optimizer, Order, Ranking, ReconOptions};
+use crate::recon::{Batch, Optimizer, Order, Ranking, ReconOptions, Starts};
 
 /// A suite that failed to parse or check, with a message naming the key.
 #[derive(Debug, thiserror::Error)]
@@ -196,8 +196,10 @@ impl MethodKind {
                 if !o.repair {
                     s.push_str("/no-repair");
                 }
-                if o.starts == 1 {
-                    s.push_str("/single");
+                match o.starts {
+                    Starts::Auto => {}
+                    Starts::Count(1) => s.push_str("/single"),
+                    Starts::Count(n) => s.push_str(&format!("/starts{n}")),
                 }
                 s
             }
@@ -682,7 +684,7 @@ fn parse_recon(keys: &mut Keys) -> Result<ReconOptions, SpecError> {
     }
     match keys.uint("starts")? {
         None => {}
-        Some(n @ 1..=4) => o.starts = n as usize,
+        Some(n @ 1..=4) => o.starts = Starts::Count(n as usize),
         Some(n) => {
             return err(
                 &keys.key("starts"),

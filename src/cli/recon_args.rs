@@ -7,7 +7,7 @@ use std::path::Path;
 use anyhow::{bail, Context, Result};
 use carcase::geometry::Point;
 use carcase::io::{self, Format, SliceStats};
-use carcase::recon::{Batch, Order, Ranking, ReconOptions};
+use carcase::recon::{Batch, Order, Ranking, ReconOptions, Starts};
 use clap::{Args, ValueEnum};
 
 use super::reconstruct::FlipArgs;
@@ -44,9 +44,10 @@ pub struct ReconOptArgs {
     /// Independent reconstructions, run two at a time, the one of lowest energy kept: 1 is
     /// the thesis' single run; then the other --ranking, then coarse to fine (--order
     /// coarse) and the sculpted carcase (--order sculpt), both optimised at most 2 flips
-    /// deep while inserting (different paths, often a much better result).
-    #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u8).range(1..=4))]
-    pub starts: u8,
+    /// deep while inserting (different paths, often a much better result). Default: 4, or
+    /// on inputs of 20,000 points or more 1 (the sculpted start, or the --order chosen).
+    #[arg(long, value_parser = clap::value_parser!(u8).range(1..=4))]
+    pub starts: Option<u8>,
 }
 
 /// Site rankings on the command line.
@@ -95,7 +96,9 @@ impl ReconOptArgs {
                 RankingArg::Distance => Ranking::Distance,
             },
             repair: !self.no_repair,
-            starts: self.starts.into(),
+            starts: self
+                .starts
+                .map_or(Starts::Auto, |n| Starts::Count(n.into())),
         })
     }
 }

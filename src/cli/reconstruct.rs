@@ -6,7 +6,8 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use carcase::geometry::criteria::Criterion;
 use carcase::io::{self, Format};
-use carcase::recon::{reconstruct, Optimizer};
+use carcase::recon::starts::ONE_START_FROM;
+use carcase::recon::{reconstruct, Optimizer, Starts};
 use clap::{Args, ValueEnum};
 use serde_json::json;
 
@@ -186,6 +187,12 @@ pub fn run(args: &ReconstructArgs) -> Result<()> {
                 r.repair.strays_after,
                 r.repair.reinserted,
                 r.repair.passes
+            );
+        }
+        if r.starts.len() == 1 && opts.starts == Starts::Auto {
+            println!(
+                "starts              1 ({} order): inputs of {ONE_START_FROM} points or more run one start by default; --starts 4 runs four",
+                format!("{:?}", r.starts[0].order).to_lowercase()
             );
         }
         if r.starts.len() > 1 {

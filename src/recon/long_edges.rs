@@ -358,7 +358,7 @@ pub(super) mod tests {
     pub(in crate::recon) fn plain_blob(n: usize) -> (Mesh, Vec<Point>) {
         let pts = random_on_surface(&blob(5), n, 6);
         let plain = ReconOptions {
-            starts: 1,
+            starts: crate::recon::Starts::Count(1),
             repair: false,
             ..ReconOptions::default()
         };

@@ -29,5 +29,6 @@ pub use pipeline::{
 };
 pub use progress::{Progress, Silent};
 pub use reorder::Order;
+pub use starts::Starts;
 
 use crate::kernel::KernelError;

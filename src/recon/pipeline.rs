@@ -21,7 +21,7 @@ use super::progress::Progress;
 use super::reorder::{coarse_levels, insertion_order, Order};
 use super::repair::{repair, RepairStats};
 use super::sculpt::sculpt;
-use super::starts::{plans, run_all, StartPlan, MAX_STARTS};
+use super::starts::{plans, run_all, StartPlan, Starts};
 use super::tetrahedron::initial_tetrahedron;
 pub use super::visibility::Ranking;
 use super::ReconError;
@@ -59,8 +59,9 @@ pub struct ReconOptions {
     pub repair: bool,
     /// Independent reconstructions, the one of lowest energy kept: 1 is the thesis' single
     /// run; up to 4 ([`super::starts::plans`]: the other site ranking, then coarse to fine
-    /// with shallow flips and with none during insertion).
-    pub starts: usize,
+    /// and the sculpted carcase, both with shallow flips during insertion); by default four,
+    /// or one on large inputs.
+    pub starts: Starts,
 }
 
 impl Default for ReconOptions {
@@ -75,7 +76,7 @@ impl Default for ReconOptions {
             merge_tol: 1e-9,
             ranking: Ranking::Spread,
             repair: true,
-            starts: MAX_STARTS,
+            starts: Starts::Auto,
         }
     }
 }
@@ -174,7 +175,7 @@ fn stage<T>(
 
 /// Reconstructs a closed genus-0 embedded mesh through all distinct `points`.
 ///
-/// With `opts.starts > 1` it builds once per start plan ([`super::starts`]) and keeps the
+/// It builds once per start plan ([`super::starts`]) and keeps the
 /// lowest energy. A start that fails while another succeeds is reported, not fatal.
 pub fn reconstruct(
     points: &[Point],
@@ -207,7 +208,7 @@ pub fn reconstruct(
             total: points.len(),
         });
     }
-    let plans = plans(opts);
+    let plans = plans(opts, pos.len());
     let mut best: Option<(usize, Mesh, ReconReport)> = None;
     let mut first_error = None;
     // The local spacing depends on the points alone: found once, by the first start that
@@ -544,7 +545,7 @@ mod tests {
         let pts = crate::data::random_on_surface(&truth, 600, 3);
         let all = reconstruct(&pts, &ReconOptions::default(), &Silent).unwrap();
         let single = ReconOptions {
-            starts: 1,
+            starts: Starts::Count(1),
             ..ReconOptions::default()
         };
         let one = reconstruct(&pts, &single, &Silent).unwrap();
@@ -558,8 +559,8 @@ mod tests {
                 ranking: s.ranking,
             })
             .collect();
-        assert_eq!(run, plans(&ReconOptions::default()));
-        assert_eq!(run.len(), MAX_STARTS);
+        assert_eq!(run, plans(&ReconOptions::default(), pts.len()));
+        assert_eq!(run.len(), crate::recon::starts::MAX_STARTS);
         let lowest = r
             .starts
             .iter()
@@ -585,7 +586,7 @@ mod tests {
         let truth = crate::data::tilted_cube(2.0);
         let pts = crate::data::random_on_surface(&truth, 1000, 7);
         let single = ReconOptions {
-            starts: 1,
+            starts: Starts::Count(1),
             repair: false,
             ..ReconOptions::default()
         };

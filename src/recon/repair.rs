@@ -604,7 +604,7 @@ mod tests {
         let pts = random_on_surface(&truth, 1500, 6);
         // One start each, so the repair is all that differs.
         let single = ReconOptions {
-            starts: 1,
+            starts: crate::recon::Starts::Count(1),
             ..ReconOptions::default()
         };
         let plain = ReconOptions {

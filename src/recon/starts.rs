@@ -20,6 +20,34 @@ use super::visibility::Ranking;
 /// Most starts a reconstruction runs.
 pub const MAX_STARTS: usize = 4;
 
+/// Inputs of this many distinct points or more run one start unless the user asks for
+/// more. On the 37 inputs of the three CGAL suites, one sculpted start had the four starts'
+/// Hausdorff distance (to 0.01 ‰) on every input from 10,875 points up (13 inputs; 6 of
+/// them from 20,000 up, at a fifth to a tenth of the time), while below 10,500 the starts
+/// changed the distance on 7 of 24. Dense inputs leave the insertion path little to decide,
+/// and the extra starts cost each about what the sculpted one does, or up to six times
+/// more (the thesis starts): a 100k scan took 58× AFSR's time with four.
+pub const ONE_START_FROM: usize = 20_000;
+
+/// How many starts a reconstruction runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Starts {
+    /// All four, or on inputs of [`ONE_START_FROM`] points or more one: the sculpted start,
+    /// or the user's order where it is not the thesis'.
+    Auto,
+    /// The first n plans (1 to [`MAX_STARTS`]).
+    Count(usize),
+}
+
+impl serde::Serialize for Starts {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match *self {
+            Starts::Auto => s.serialize_str("auto"),
+            Starts::Count(n) => s.serialize_u64(n as u64),
+        }
+    }
+}
+
 /// The MEFA depth after each insertion round of the starts without a thesis carcase (coarse
 /// to fine, and the points a sculpted carcase left inside). On the 37 inputs of the three
 /// CGAL suites, one start each, coarse to fine with depth 2 during insertion and the full
@@ -53,17 +81,19 @@ impl StartPlan {
     }
 }
 
-/// The first `opts.starts` plans: the user's order and depth with their ranking, then with
-/// the other ranking, then coarse to fine and the sculpted carcase, both with shallow flips
-/// during insertion. A plan that would repeat an earlier run is left out, so `--order
-/// coarse` and `--order sculpt` run three starts.
+/// The plans of `opts.starts` for `n` distinct points: the user's order and depth with
+/// their ranking, then with the other ranking, then coarse to fine and the sculpted carcase,
+/// both with shallow flips during insertion. A plan that would repeat an earlier run is left
+/// out, so `--order coarse` and `--order sculpt` run three starts. [`Starts::Auto`] on a
+/// large input runs the sculpted plan alone (the user's, if they chose another order than
+/// the thesis').
 ///
 /// Chosen by running every candidate start alone on the 37 inputs of the three CGAL suites
 /// and reading off which start the energy would keep in each set (README, "Four starts" and
 /// "The sculpted start"): the sculpted start took the place of coarse to fine with EFA
 /// alone, for two more inputs within AFSR's distance (28), a lower geometric mean distance
 /// and a fraction of that start's time.
-pub fn plans(opts: &ReconOptions) -> Vec<StartPlan> {
+pub fn plans(opts: &ReconOptions, n: usize) -> Vec<StartPlan> {
     let other = match opts.ranking {
         Ranking::Spread => Ranking::Distance,
         Ranking::Distance => Ranking::Spread,
@@ -98,7 +128,18 @@ pub fn plans(opts: &ReconOptions) -> Vec<StartPlan> {
             plans.push(plan);
         }
     }
-    plans.truncate(opts.starts.clamp(1, MAX_STARTS));
+    match opts.starts {
+        Starts::Count(k) => plans.truncate(k.clamp(1, MAX_STARTS)),
+        Starts::Auto if n < ONE_START_FROM => {}
+        Starts::Auto => {
+            let one = if opts.order == Order::Thesis {
+                shallow(Order::Sculpt)
+            } else {
+                plans[0]
+            };
+            plans = vec![one];
+        }
+    }
     plans
 }
 
@@ -147,7 +188,7 @@ mod tests {
 
     fn opts(starts: usize, order: Order, optimizer: Optimizer, depth: usize) -> ReconOptions {
         ReconOptions {
-            starts,
+            starts: Starts::Count(starts),
             order,
             optimizer,
             mefa_depth: depth,
@@ -159,7 +200,7 @@ mod tests {
     fn plans_vary_ranking_then_order_and_never_repeat() {
         use Order::{Coarse, Sculpt, Thesis};
         use Ranking::{Distance, Spread};
-        let all = plans(&opts(4, Thesis, Optimizer::Mefa, 4));
+        let all = plans(&opts(4, Thesis, Optimizer::Mefa, 4), 100);
         let want = [
             plan(Thesis, 4, Spread),
             plan(Thesis, 4, Distance),
@@ -168,7 +209,7 @@ mod tests {
         ];
         assert_eq!(all, want);
         for n in 1..=4 {
-            assert_eq!(plans(&opts(n, Thesis, Optimizer::Mefa, 4)), want[..n]);
+            assert_eq!(plans(&opts(n, Thesis, Optimizer::Mefa, 4), 100), want[..n]);
         }
         // The user's ranking leads, and the shallow starts take it.
         let distance = ReconOptions {
@@ -176,7 +217,7 @@ mod tests {
             ..opts(4, Order::Random, Optimizer::Mefa, 3)
         };
         assert_eq!(
-            plans(&distance),
+            plans(&distance, 100),
             [
                 plan(Order::Random, 3, Distance),
                 plan(Order::Random, 3, Spread),
@@ -196,8 +237,8 @@ mod tests {
             plan(Sculpt, 2, Distance),
             plan(Coarse, 2, Spread),
         ];
-        assert_eq!(plans(&opts(4, Coarse, Optimizer::Mefa, 4)), coarse);
-        assert_eq!(plans(&opts(4, Sculpt, Optimizer::Mefa, 4)), sculpt);
+        assert_eq!(plans(&opts(4, Coarse, Optimizer::Mefa, 4), 100), coarse);
+        assert_eq!(plans(&opts(4, Sculpt, Optimizer::Mefa, 4), 100), sculpt);
         // A depth the optimiser does not reach repeats a run, and is left out.
         let repeats: [(ReconOptions, &[StartPlan]); 3] = [
             (
@@ -220,20 +261,46 @@ mod tests {
             ),
         ];
         for (o, want) in repeats {
-            assert_eq!(plans(&o), want);
+            assert_eq!(plans(&o, 100), want);
         }
         assert_eq!(
-            plans(&opts(9, Thesis, Optimizer::Mefa, 4)).len(),
+            plans(&opts(9, Thesis, Optimizer::Mefa, 4), 100).len(),
             MAX_STARTS
         );
     }
 
     #[test]
-    fn every_plan_runs_once_and_results_keep_plan_order() {
-        let all = plans(&ReconOptions {
-            starts: 3,
+    fn large_inputs_run_one_start_unless_more_are_asked_for() {
+        use Order::{Coarse, Random, Sculpt, Thesis};
+        let auto = |order| ReconOptions {
+            order,
             ..ReconOptions::default()
-        });
+        };
+        let four = plans(&auto(Thesis), ONE_START_FROM - 1);
+        assert_eq!(four, plans(&opts(4, Thesis, Optimizer::Mefa, 4), 1));
+        let large = ONE_START_FROM;
+        assert_eq!(plans(&auto(Thesis), large), [four[3]]);
+        assert_eq!(four[3].order, Sculpt);
+        // The user's own order, where they chose one.
+        for order in [Random, Coarse, Sculpt] {
+            assert_eq!(plans(&auto(order), large), plans(&auto(order), 10)[..1]);
+        }
+        let asked = ReconOptions {
+            starts: Starts::Count(4),
+            ..auto(Thesis)
+        };
+        assert_eq!(plans(&asked, 10 * large), four);
+    }
+
+    #[test]
+    fn every_plan_runs_once_and_results_keep_plan_order() {
+        let all = plans(
+            &ReconOptions {
+                starts: Starts::Count(3),
+                ..ReconOptions::default()
+            },
+            100,
+        );
         let built = std::sync::Mutex::new(Vec::new());
         let mut got = Vec::new();
         run_all(
