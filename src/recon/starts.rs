@@ -7,7 +7,9 @@
 //! (summed distance to the corners, or distance to the face), or whether there is a path at
 //! all (the carcase carved out of the Delaunay tetrahedralisation, `super::sculpt`). The
 //! criterion's energy tells the good result from the bad without the true surface (README,
-//! "Four starts"), so the starts are four such ways, the user's own options first.
+//! "Four starts"), so the starts are four such ways, the user's own options first. A dense
+//! input leaves the path little to decide, so from [`ONE_START_FROM`] points one start runs
+//! unless the user asks for more.
 
 use std::time::Instant;
 
@@ -26,7 +28,8 @@ pub const MAX_STARTS: usize = 4;
 /// them from 20,000 up, at a fifth to a tenth of the time), while below 10,500 the starts
 /// changed the distance on 7 of 24. Dense inputs leave the insertion path little to decide,
 /// and the extra starts cost each about what the sculpted one does, or up to six times
-/// more (the thesis starts): a 100k scan took 58× AFSR's time with four.
+/// more (the thesis starts): a 100k sample of a sphere took 58× AFSR's time with four, 4.7×
+/// with the sculpted start alone.
 pub const ONE_START_FROM: usize = 20_000;
 
 /// How many starts a reconstruction runs.
