@@ -25,8 +25,8 @@ pub const MAX_STARTS: usize = 4;
 /// Inputs of this many distinct points or more run one start unless the user asks for
 /// more. On the 37 inputs of the three CGAL suites, one sculpted start had the four starts'
 /// Hausdorff distance (to 0.01 ‰) on every input from 10,875 points up (13 inputs; 6 of
-/// them from 20,000 up, at a fifth to a tenth of the time), while below 10,500 the starts
-/// changed the distance on 7 of 24. Dense inputs leave the insertion path little to decide,
+/// them from 20,000 up, at a fifth to a tenth of the time), while on the 24 smaller ones the
+/// starts changed it by more than 0.02 ‰ on 7. Dense inputs leave the insertion path little to decide,
 /// and the extra starts cost each about what the sculpted one does, or up to six times
 /// more (the thesis starts): a 100k sample of a sphere took 58× AFSR's time with four, 4.7×
 /// with the sculpted start alone.
