@@ -19,7 +19,7 @@ pub struct ReconOptArgs {
     /// from v*), input, random, coarse (octree levels, coarse to fine, no carcase, at most
     /// 2 flips deep while inserting), or sculpt (the carcase carved out of the Delaunay
     /// tetrahedralisation, the points it leaves inside coarse to fine; the fastest, with
-    /// --starts 1 about a tenth of the default's time).
+    /// --starts 1 about a tenth of four starts' time).
     #[arg(long, value_enum, default_value = "thesis")]
     pub order: OrderArg,
     /// Seed for --order random.
