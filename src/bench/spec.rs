@@ -801,6 +801,27 @@ mod tests {
         assert!(matches!(s.methods[2].kind, MethodKind::Hull));
     }
 
+    #[test]
+    fn starts_are_automatic_unless_the_suite_counts_them() {
+        let text = format!("{D}[[method]]\nkind = \"carcase\"\n[[method]]\nkind = \"carcase\"\nname = \"four\"\nstarts = 4\n");
+        let s = Suite::parse(&text).unwrap();
+        let starts = |m: &MethodSpec| match m.kind {
+            MethodKind::Carcase(o) => o.starts,
+            _ => panic!("a carcase method"),
+        };
+        assert_eq!(starts(&s.methods[0]), Starts::Auto);
+        assert_eq!(starts(&s.methods[1]), Starts::Count(4));
+        assert!(!s.methods[0].kind.options().contains("starts"));
+        assert!(s.methods[1].kind.options().ends_with("/starts4"));
+        // The child process gets --starts only when the suite gave a number.
+        let args =
+            |m| crate::bench::job_args(m, "in.xyz".as_ref(), "o.ply".as_ref(), "r.json".as_ref());
+        assert!(!args(&s.methods[0]).contains(&"--starts".to_string()));
+        let four = args(&s.methods[1]);
+        let at = four.iter().position(|a| a == "--starts").unwrap();
+        assert_eq!(four[at + 1], "4");
+    }
+
     fn bad(text: &str) -> String {
         Suite::parse(text).unwrap_err().to_string()
     }
