@@ -81,6 +81,12 @@ const PARALLEL_MEFA: usize = 1024;
 /// more than it saves on the few edges around one insertion batch).
 const SPACE_ORDER: usize = 1024;
 
+/// How many pieces a large parallel pass splits into when each piece sets up state of its
+/// own (a memo, a copy of the mesh): two per thread, so a slow piece does not hold up the rest.
+fn pieces() -> usize {
+    2 * rayon::current_num_threads()
+}
+
 /// The two triangles a flip makes.
 type FlipTriangles = ([u32; 3], [u32; 3]);
 
@@ -154,6 +160,7 @@ pub fn optimize(
             todo,
             &mut touched,
             stats,
+            memo,
         )?;
         if settings.optimizer != Optimizer::Mefa || settings.depth < 2 {
             return Ok(());
@@ -174,6 +181,7 @@ pub fn optimize(
 }
 
 /// EFA rounds from `todo`; every edge examined is appended to `seen` (MEFA's work list).
+#[allow(clippy::too_many_arguments)]
 fn efa(
     mesh: &mut Mesh,
     pos: &[Point],
@@ -182,6 +190,7 @@ fn efa(
     mut todo: Vec<(u32, u32)>,
     seen: &mut Vec<(u32, u32)>,
     stats: &mut FlipStats,
+    memo: &mut DeltaMemo,
 ) -> Result<(), KernelError> {
     while !todo.is_empty() {
         todo.sort_unstable();
@@ -195,16 +204,28 @@ fn efa(
         }
         let frozen: &Mesh = mesh;
         let frozen_oracle: &ContactOracle = oracle;
-        let mut cands: Vec<(f64, (u32, u32), FlipTriangles)> = todo
-            .par_iter()
-            .filter_map(|&(a, b)| {
-                let h = frozen.halfedge(a, b)?;
-                if !frozen.can_flip(h) {
-                    return None;
-                }
-                let d = criterion.flip_delta(frozen, pos, h);
-                (d < gain_threshold(frozen, pos, h)).then_some((d, h, (a, b)))
-            })
+        // Neighbouring edges' deltas share most of their normals and terms, so they are
+        // read through a memo: the session's for a small round, one per piece of a large
+        // one (a memo costs a few megabytes to set up).
+        let gaining = |memo: &mut DeltaMemo, &(a, b): &(u32, u32)| {
+            let h = frozen.halfedge(a, b)?;
+            if !frozen.can_flip(h) {
+                return None;
+            }
+            let d = criterion.flip_delta_memo(frozen, pos, h, memo);
+            (d < gain_threshold(frozen, pos, h)).then_some((d, h, (a, b)))
+        };
+        let gains: Vec<(f64, HalfEdgeId, (u32, u32))> = if todo.len() < SPACE_ORDER {
+            todo.iter().filter_map(|e| gaining(memo, e)).collect()
+        } else {
+            todo.par_iter()
+                .with_min_len(todo.len().div_ceil(pieces()))
+                .map_init(DeltaMemo::new, gaining)
+                .flatten()
+                .collect()
+        };
+        let mut cands: Vec<(f64, (u32, u32), FlipTriangles)> = gains
+            .into_par_iter()
             .filter(|&(_, h, _)| legal_in_snapshot(frozen, pos, frozen_oracle, h))
             .map(|(d, h, key)| (d, key, frozen.flip_result(h)))
             .collect();
@@ -215,7 +236,7 @@ fn efa(
                 continue;
             };
             if !mesh.can_flip(h)
-                || criterion.flip_delta(mesh, pos, h) >= gain_threshold(mesh, pos, h)
+                || criterion.flip_delta_memo(mesh, pos, h, memo) >= gain_threshold(mesh, pos, h)
             {
                 continue;
             }
@@ -283,12 +304,11 @@ fn mefa_pass(
             .collect()
     } else {
         let frozen: &Mesh = mesh;
-        // Every piece rayon splits off copies the mesh, so at most two pieces per thread
-        // (it made about 12 per pass on a 100k sphere, each an O(n) copy).
-        let pieces = 2 * rayon::current_num_threads();
+        // Every piece rayon splits off copies the mesh (it made about 12 per pass on a 100k
+        // sphere, each an O(n) copy).
         edges
             .par_iter()
-            .with_min_len(edges.len().div_ceil(pieces).max(PARALLEL_MEFA / 4))
+            .with_min_len(edges.len().div_ceil(pieces()).max(PARALLEL_MEFA / 4))
             .map_init(
                 || (frozen.clone(), DeltaMemo::new()),
                 |(copy, memo), &e| best_from(copy, memo, e),
@@ -407,8 +427,14 @@ fn best_sequence(
         path: Vec::new(),
         best: (bar, Vec::new()),
     };
-    search.visit(mesh, h, 0.0);
+    search.visit(mesh, h, 0.0, None);
     search.best
+}
+
+/// Whether a last flip that can gain at most `gain` cannot bring `total` below `best`, with a
+/// margin, so rounding in the delta's own sum cannot make a cut flip win.
+fn cut(total: f64, gain: f64, best: f64) -> bool {
+    total - gain > best + 1e-12 * (total.abs() + gain)
 }
 
 /// A depth-first search over flip sequences: its inputs, the sequence so far, the best yet.
@@ -421,18 +447,16 @@ struct Search<'a> {
 }
 
 impl Search<'_> {
-    /// Extends the sequence by the edge of `h`, `total` being the delta so far. Restores
-    /// the mesh, ids included, so the half-edges of the quadrilateral stay valid across the
-    /// recursion.
-    fn visit(&mut self, mesh: &mut Mesh, h: HalfEdgeId, total: f64) {
+    /// Extends the sequence by the edge of `h`, `total` being the delta so far (and, for a
+    /// last flip, `gain` its gain bound if known). Restores the mesh, ids included, so the
+    /// half-edges of the quadrilateral stay valid across the recursion.
+    fn visit(&mut self, mesh: &mut Mesh, h: HalfEdgeId, total: f64, gain: Option<f64>) {
         let (pos, criterion) = (self.pos, self.settings.criterion);
         let last = self.path.len() + 1 >= self.settings.depth;
         if last {
-            if let Some(gain) = criterion.flip_gain_bound(mesh, pos, h, self.memo) {
-                // With a margin, so rounding in the delta's own sum cannot make a cut flip win.
-                if total - gain > self.best.0 + 1e-12 * (total.abs() + gain) {
-                    return;
-                }
+            let gain = gain.or_else(|| criterion.flip_gain_bound(mesh, pos, h, self.memo));
+            if gain.is_some_and(|g| cut(total, g, self.best.0)) {
+                return;
             }
         }
         // A last flip needs the (costly) existence walk only if it would win; its delta is
@@ -449,26 +473,51 @@ impl Search<'_> {
         if total < self.best.0 {
             self.best = (total, self.path.clone());
         }
-        // A last flip is judged without making it.
+        // A last flip is judged without making it; nor is a flip made whose last flips after
+        // it would all be cut (on a 100k sphere, two in five of the flips before the last).
         if !last {
-            let undo = mesh.flip_undoable(h).expect("can_flip was checked");
-            self.memo.flipped(mesh, h);
-            // The quadrilateral around the edge just made (for depth 2 these are the thesis'
-            // e_i adjacent to e'; deeper sequences continue from the latest edge).
-            let t = mesh.twin(h);
-            for e in [mesh.next(h), mesh.prev(h), mesh.next(t), mesh.prev(t)] {
-                let (x, y) = (mesh.origin(e), mesh.target(e));
-                if !self
-                    .path
-                    .iter()
-                    .any(|&(p, q)| (p, q) == (x, y) || (p, q) == (y, x))
+            let gains = if self.path.len() + 1 == self.settings.depth {
+                criterion.gain_bounds_after_flip(mesh, pos, h, self.memo)
+            } else {
+                None
+            };
+            let [a, b, c, d] = [
+                mesh.origin(h),
+                mesh.target(h),
+                mesh.opposite(h),
+                mesh.opposite(mesh.twin(h)),
+            ];
+            // The quadrilateral around the edge about to be made, as the loop below meets it.
+            let next = [(d, b), (b, c), (c, a), (a, d)];
+            let hopeless = gains.is_some_and(|g| {
+                (0..4).all(|i| self.in_path(next[i]) || cut(total, g[i], self.best.0))
+            });
+            if !hopeless {
+                let undo = mesh.flip_undoable(h).expect("can_flip was checked");
+                self.memo.flipped(mesh, h);
+                // The quadrilateral around the edge just made (for depth 2 these are the
+                // thesis' e_i adjacent to e'; deeper sequences continue from the latest edge).
+                let t = mesh.twin(h);
+                for (i, e) in [mesh.next(h), mesh.prev(h), mesh.next(t), mesh.prev(t)]
+                    .into_iter()
+                    .enumerate()
                 {
-                    self.visit(mesh, e, total);
+                    debug_assert_eq!((mesh.origin(e), mesh.target(e)), next[i]);
+                    if !self.in_path(next[i]) {
+                        self.visit(mesh, e, total, gains.map(|g| g[i]));
+                    }
                 }
+                mesh.unflip(&undo);
             }
-            mesh.unflip(&undo);
         }
         self.path.pop();
+    }
+
+    /// Whether the sequence so far flips the edge `x y`.
+    fn in_path(&self, (x, y): (u32, u32)) -> bool {
+        self.path
+            .iter()
+            .any(|&(p, q)| (p, q) == (x, y) || (p, q) == (y, x))
     }
 }
 

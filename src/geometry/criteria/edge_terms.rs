@@ -164,4 +164,33 @@ impl<T: EdgeSum> FlipCriterion for T {
         let quad = [h, mesh.next(h), mesh.prev(h), mesh.next(t), mesh.prev(t)];
         Some(quad.iter().map(|&e| memo.term(mesh, pos, e, T::term)).sum())
     }
+    /// After the flip, each quadrilateral edge's five terms are the flip's own (the new
+    /// edge's and two quadrilateral edges', the values the delta computed) and the two
+    /// other edges of the face across it, which the flip leaves as they are.
+    fn gain_bounds_after_flip(
+        &self,
+        mesh: &Mesh,
+        pos: &[Point],
+        h: HalfEdgeId,
+        memo: &mut DeltaMemo,
+    ) -> Option<[f64; 4]> {
+        // `made`: the new edge, then b→c, c→a, a→d, d→b (the quadrilateral from next(h)).
+        let made = memo.made_terms(h)?;
+        let t = mesh.twin(h);
+        let quad = [mesh.next(h), mesh.prev(h), mesh.next(t), mesh.prev(t)];
+        let mut across = |i: usize| {
+            let out = mesh.twin(quad[i]);
+            [mesh.next(out), mesh.prev(out)].map(|e| memo.term(mesh, pos, e, T::term))
+        };
+        // The flipped mesh's faces are c→d→b and d→c→a; each edge's bound in the order
+        // `flip_gain_bound` sums it: the edge, its next and prev, the two across.
+        let sum = |terms: [f64; 5]| terms.iter().sum();
+        let ([x1, y1], [x2, y2], [x3, y3], [x4, y4]) = (across(0), across(1), across(2), across(3));
+        Some([
+            sum([made[4], made[1], made[0], x4, y4]), // d→b
+            sum([made[1], made[0], made[4], x1, y1]), // b→c
+            sum([made[2], made[3], made[0], x2, y2]), // c→a
+            sum([made[3], made[0], made[2], x3, y3]), // a→d
+        ])
+    }
 }

@@ -180,6 +180,13 @@ impl DeltaMemo {
         }
     }
 
+    /// The terms the last delta evaluated found flipping `h` would make (the new edge's,
+    /// then the quadrilateral's from `next(h)` on), if that delta was of `h`.
+    pub(super) fn made_terms(&self, h: HalfEdgeId) -> Option<[f64; 5]> {
+        let made = self.made.as_ref().filter(|m| m.h == h)?;
+        Some(made.terms.map(|(_, v)| v))
+    }
+
     /// `term` of the edge of `h` with the normals of its two faces, as the edge is now.
     pub fn term(&mut self, mesh: &Mesh, pos: &[Point], h: HalfEdgeId, term: EdgeTerm) -> f64 {
         let t = mesh.twin(h);
@@ -255,6 +262,42 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn bounds_read_before_a_flip_have_the_bits_of_those_after_it() {
+        let criteria = [&MeanCurvature as &dyn FlipCriterion, &AngleBetweenNormals];
+        let mut compared = 0;
+        for c in criteria {
+            let (mut mesh, pos) = bumpy_mesh();
+            let mut memo = DeltaMemo::new();
+            for h in 0..mesh.n_halfedges() as u32 {
+                if !mesh.can_flip(h) {
+                    continue;
+                }
+                c.flip_delta_memo(&mesh, &pos, h, &mut memo);
+                let before = c.gain_bounds_after_flip(&mesh, &pos, h, &mut memo).unwrap();
+                let undo = mesh.flip_undoable(h).unwrap();
+                // A fresh memo, so nothing the delta remembered can make the two agree.
+                let mut fresh = DeltaMemo::new();
+                let t = mesh.twin(h);
+                for (i, e) in [mesh.next(h), mesh.prev(h), mesh.next(t), mesh.prev(t)]
+                    .into_iter()
+                    .enumerate()
+                {
+                    let after = c.flip_gain_bound(&mesh, &pos, e, &mut fresh).unwrap();
+                    assert_eq!(before[i].to_bits(), after.to_bits(), "edge {h}, {i}");
+                    compared += 1;
+                }
+                mesh.unflip(&undo);
+                // Without the delta of `h` just before, there is nothing to read.
+                c.flip_delta_memo(&mesh, &pos, mesh.next(h), &mut memo);
+                assert!(c
+                    .gain_bounds_after_flip(&mesh, &pos, h, &mut memo)
+                    .is_none());
+            }
+        }
+        assert!(compared > 100, "{compared}");
     }
 
     #[test]

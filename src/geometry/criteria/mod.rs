@@ -53,6 +53,22 @@ pub trait FlipCriterion: Sync + Send {
         let _ = (mesh, pos, h, memo);
         None
     }
+    /// [`flip_gain_bound`](Self::flip_gain_bound) of each edge of the quadrilateral as it
+    /// will be once `h` is flipped, in the order `[next(h), prev(h), next(twin), prev(twin)]`
+    /// of the flipped mesh, with the same bits; `None` where the criterion has no bound.
+    /// Read from what the last delta, [`flip_delta_memo`](Self::flip_delta_memo) of `h`,
+    /// computed, so the search can see that no last flip after `h` can win without making
+    /// `h`.
+    fn gain_bounds_after_flip(
+        &self,
+        mesh: &Mesh,
+        pos: &[Point],
+        h: HalfEdgeId,
+        memo: &mut DeltaMemo,
+    ) -> Option<[f64; 4]> {
+        let _ = (mesh, pos, h, memo);
+        None
+    }
 }
 
 /// The criterion choices a user has.
