@@ -1,7 +1,7 @@
 //! Construction of a [`Mesh`] from an indexed face list.
 
 use super::{FaceId, HalfEdgeId, Mesh, MeshError, VertexId, NONE};
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 
 impl Mesh {
     /// Builds half-edge connectivity for a closed, oriented, 2-manifold
@@ -22,8 +22,9 @@ impl Mesh {
             twin: vec![NONE; 3 * faces.len()],
             out: vec![NONE; n_vertices],
         };
-        let mut directed: HashMap<(VertexId, VertexId), HalfEdgeId> =
-            HashMap::with_capacity(mesh.origin.len());
+        // Fx hashing: the standard hasher was most of the time of building a 2M-face mesh.
+        let mut directed: FxHashMap<(VertexId, VertexId), HalfEdgeId> =
+            FxHashMap::with_capacity_and_hasher(mesh.origin.len(), Default::default());
         for h in 0..mesh.n_halfedges() as HalfEdgeId {
             let key = (mesh.origin(h), mesh.target(h));
             if let Some(&first) = directed.get(&key) {

@@ -311,7 +311,6 @@ fn build(
     let (mut mesh, mut oracle, waiting, carcase_points) = if plan.order == Order::Sculpt {
         progress.stage("carcase", pos.len() as u64);
         let (mesh, inside) = stage(&mut report, "carcase", || {
-            let sampling = sampling.get_or_init(|| Sampling::over(pos));
             let (mesh, inside) = sculpted_carcase(pos, sampling)?;
             let placed = (pos.len() - inside.len()) as u64;
             Ok(((mesh, inside), 1, placed))
@@ -407,9 +406,18 @@ fn build(
 }
 
 /// The carcase carved out of the Delaunay tetrahedralisation ([`super::sculpt`]), and the
-/// points it left inside.
-fn sculpted_carcase(pos: &[Point], sampling: &Sampling) -> Result<(Mesh, Vec<u32>), ReconError> {
-    let tets = delaunay(pos).map_err(|_| ReconError::Coplanar(pos.len()))?;
+/// points it left inside. CGAL tetrahedralises on one thread, so the local spacing the
+/// carving also needs is found beside it, if no other start has found it yet (1M points:
+/// 10.5 s and 3.7 s, one after the other until now).
+fn sculpted_carcase(
+    pos: &[Point],
+    sampling: &OnceLock<Sampling>,
+) -> Result<(Mesh, Vec<u32>), ReconError> {
+    let (tets, sampling) = rayon::join(
+        || delaunay(pos),
+        || sampling.get_or_init(|| Sampling::over(pos)),
+    );
+    let tets = tets.map_err(|_| ReconError::Coplanar(pos.len()))?;
     let s = sculpt(pos, &tets, sampling);
     let mesh = Mesh::from_faces(pos.len(), &s.faces).expect("a carved ball's surface is a mesh");
     Ok((mesh, s.inside))
