@@ -485,9 +485,17 @@ pub fn optimize_mesh(
 /// Checks the result from scratch, independently of how it was built: half-edge invariants,
 /// topology of the exported faces, every point a vertex, and no self-intersecting pair.
 fn final_check(mesh: &Mesh, pos: Vec<Point>) -> Result<(IndexedMesh, TopologyReport), ReconError> {
-    mesh.check().map_err(ReconError::Check)?;
     let faces = mesh.faces();
-    let topo = crate::mesh::analyze(pos.len(), &faces);
+    // The connectivity and topology checks are sequential, the face-pair test parallel: side
+    // by side, and the errors in the order the checks would have run one after the other.
+    let (topo, pairs) = rayon::join(
+        || {
+            mesh.check().map_err(ReconError::Check)?;
+            Ok::<_, ReconError>(crate::mesh::analyze(pos.len(), &faces))
+        },
+        || MeshIndex::build(&pos, &faces).map(|index| index.self_intersections()),
+    );
+    let topo = topo?;
     if !topo.is_closed_genus0_manifold() || topo.components != 1 {
         return Err(ReconError::Check(format!(
             "not a closed genus-0 manifold: {topo:?}"
@@ -499,7 +507,7 @@ fn final_check(mesh: &Mesh, pos: Vec<Point>) -> Result<(IndexedMesh, TopologyRep
             pos.len() - topo.vertices
         )));
     }
-    let pairs = MeshIndex::build(&pos, &faces)?.self_intersections();
+    let pairs = pairs?;
     if let Some(&(f, g)) = pairs.first() {
         let show = |f: u32| {
             let ids = faces[f as usize];

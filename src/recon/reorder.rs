@@ -51,7 +51,7 @@ pub fn coarse_levels(points: &[Point], seed: u64) -> Vec<Vec<u32>> {
             break;
         }
         let cell = diag / f64::powi(2.0, l);
-        let mut seen = std::collections::HashSet::new();
+        let mut seen = rustc_hash::FxHashSet::default();
         let mut level = Vec::new();
         for &i in &order {
             if taken[i as usize] {

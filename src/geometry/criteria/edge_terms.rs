@@ -15,19 +15,24 @@ fn face_normal(mesh: &Mesh, pos: &[Point], f: u32) -> Vector3<f64> {
 }
 
 /// Σ over all edges of `term`. Repair compares whole energies after every pass, so the
-/// terms are computed in parallel; they are summed in edge order, so the total has the bits
-/// a sequential sum has.
+/// normals (each face's once, not once per edge) and the terms are computed in parallel;
+/// the terms are summed in edge order, so the total has the bits a sequential sum has.
 pub fn edge_energy(mesh: &Mesh, pos: &[Point], term: EdgeTerm) -> f64 {
     use rayon::prelude::*;
+    let normals: Vec<Vector3<f64>> = (0..mesh.n_faces() as u32)
+        .into_par_iter()
+        .with_min_len(4096)
+        .map(|f| face_normal(mesh, pos, f))
+        .collect();
     let edges: Vec<HalfEdgeId> = mesh.edges().collect();
     let terms: Vec<f64> = edges
         .par_iter()
         .with_min_len(4096)
         .map(|&h| {
             let (a, b) = (mesh.origin(h), mesh.target(h));
-            let n1 = face_normal(mesh, pos, mesh.face_of(h));
-            let n2 = face_normal(mesh, pos, mesh.face_of(mesh.twin(h)));
-            term(&pos[a as usize], &pos[b as usize], &n1, &n2)
+            let n1 = &normals[mesh.face_of(h) as usize];
+            let n2 = &normals[mesh.face_of(mesh.twin(h)) as usize];
+            term(&pos[a as usize], &pos[b as usize], n1, n2)
         })
         .collect();
     terms.iter().sum()
