@@ -474,7 +474,8 @@ impl Search<'_> {
             self.best = (total, self.path.clone());
         }
         // A last flip is judged without making it; nor is a flip made whose last flips after
-        // it would all be cut (on a 100k sphere, two in five of the flips before the last).
+        // it would all be cut (42 % of the flips before the last on a 100k sphere's thesis
+        // start, counted at stop 14).
         if !last {
             let gains = if self.path.len() + 1 == self.settings.depth {
                 criterion.gain_bounds_after_flip(mesh, pos, h, self.memo)
