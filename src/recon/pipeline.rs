@@ -407,8 +407,8 @@ fn build(
 
 /// The carcase carved out of the Delaunay tetrahedralisation ([`super::sculpt`]), and the
 /// points it left inside. CGAL tetrahedralises on one thread, so the local spacing the
-/// carving also needs is found beside it, if no other start has found it yet (1M points:
-/// 10.5 s and 3.7 s, one after the other until now).
+/// carving also needs is found beside it, if no other start has found it yet (on 1M
+/// points the two take 10.5 s and 3.7 s one after the other).
 fn sculpted_carcase(
     pos: &[Point],
     sampling: &OnceLock<Sampling>,
