@@ -23,10 +23,14 @@
 //! Points it cannot uncover (the pinches of sculpting, where a vertex is already out) are
 //! left to the completion.
 
+mod flap;
+
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
-use rustc_hash::FxHashMap;
+use rustc_hash::{FxHashMap, FxHashSet};
+
+use flap::edge_key;
 
 use super::long_edges::Sampling;
 use crate::geometry::Point;
@@ -40,6 +44,11 @@ use crate::kernel::{Tetrahedralization, OUTSIDE};
 /// 100k sample of the polyhedral test sphere, whose points lie a rounding error off its
 /// flat facets, folded everywhere (energy 1,292 before the optimisation, against 116).
 const FLIP_STRETCH: f64 = 1.5;
+
+/// The most cells the mending takes out at once. On camel's 50,000 random points, sets of
+/// up to 4 took 278 pinch-blocked cells out and let 710 single cells follow; up to 6 took
+/// 2 % more in five times the time.
+const FLAP: usize = 4;
 
 /// The carved surface and the points it left inside.
 #[derive(Clone, Debug, Default)]
@@ -55,6 +64,7 @@ pub struct Sculpted {
 pub(super) fn sculpt(pos: &[Point], tets: &Tetrahedralization, sampling: &Sampling) -> Sculpted {
     let mut carver = Carver::new(pos, tets, sampling);
     carver.carve();
+    carver.mend();
     carver.finish()
 }
 
@@ -68,10 +78,6 @@ fn facet(cell: &[u32; 4], i: usize) -> [u32; 3] {
     } else {
         [a, c, b]
     }
-}
-
-fn edge_key(a: u32, b: u32) -> (u32, u32) {
-    (a.min(b), a.max(b))
 }
 
 /// A heap entry: the length that ranks a removable cell, largest first, ties by cell id.
@@ -247,6 +253,136 @@ impl<'a> Carver<'a> {
         }
     }
 
+    /// The boundary facets of the cells `set` (sorted), each marked when on the surface.
+    fn boundary(&self, set: &[u32]) -> Vec<([u32; 3], bool)> {
+        let mut facets = Vec::with_capacity(4 * set.len());
+        for &c in set {
+            for i in 0..4 {
+                let n = self.tets.neighbors[c as usize][i];
+                if n == OUTSIDE || set.binary_search(&n).is_err() {
+                    let f = facet(&self.tets.cells[c as usize], i);
+                    facets.push((f, self.on_surface(c as usize, i)));
+                }
+            }
+        }
+        facets
+    }
+
+    /// The rank of removing the cells `set` (sorted) together, as [`Self::rank`] ranks one:
+    /// the longest edge of the facets it takes off the surface, if the removal keeps the
+    /// solid a ball and uncovers only shorter edges.
+    fn set_rank(&self, set: &[u32]) -> Option<f64> {
+        let mut vertices: Vec<u32> = set
+            .iter()
+            .flat_map(|&c| self.tets.cells[c as usize])
+            .collect();
+        vertices.sort_unstable();
+        vertices.dedup();
+        let r = flap::removal(
+            &self.boundary(set),
+            &vertices,
+            |v| self.at_vertex[v as usize] > 0,
+            |e| self.at_edge.contains_key(&e),
+            |a, b| self.len(a, b),
+        )?;
+        (r.new < r.old).then_some(r.old)
+    }
+
+    /// The smallest facet-connected set of up to [`FLAP`] solid cells with `c` among them
+    /// that may go together, the highest ranked of its size.
+    fn flap(&self, c: u32) -> Option<Vec<u32>> {
+        let mut layer = vec![vec![c]];
+        let mut seen: FxHashSet<Vec<u32>> = FxHashSet::default();
+        for _ in 1..FLAP {
+            let mut next = Vec::new();
+            let mut best: Option<(f64, Vec<u32>)> = None;
+            for set in &layer {
+                for &m in set {
+                    for &n in &self.tets.neighbors[m as usize] {
+                        if n == OUTSIDE || !self.solid[n as usize] || set.contains(&n) {
+                            continue;
+                        }
+                        let mut grown = set.clone();
+                        grown.push(n);
+                        grown.sort_unstable();
+                        if !seen.insert(grown.clone()) {
+                            continue;
+                        }
+                        if let Some(rank) = self.set_rank(&grown) {
+                            if best.as_ref().is_none_or(|b| rank > b.0) {
+                                best = Some((rank, grown.clone()));
+                            }
+                        }
+                        next.push(grown);
+                    }
+                }
+            }
+            if best.is_some() {
+                return best.map(|b| b.1);
+            }
+            layer = next;
+        }
+        None
+    }
+
+    /// The longest long edge (in repair's sense) of a solid cell's surface facets.
+    fn long_open(&self, c: usize) -> Option<f64> {
+        if !self.solid[c] {
+            return None;
+        }
+        let cell = &self.tets.cells[c];
+        (0..4)
+            .filter(|&i| self.on_surface(c, i))
+            .flat_map(|i| {
+                let f = facet(cell, i);
+                (0..3).map(move |k| (f[k], f[(k + 1) % 3]))
+            })
+            .map(|(a, b)| (self.len(a, b), self.sampling.long_beyond(a, b)))
+            .filter(|(l, long)| l > long)
+            .map(|(l, _)| l)
+            .reduce(f64::max)
+    }
+
+    /// After the carving, the membranes: surface facets with a long edge, stretched over a
+    /// concavity whose points are already out, so that their cells are pinch-blocked (their
+    /// apex was uncovered from the other side). Their cells go, longest edge first, alone
+    /// where they may or in the smallest [`Self::flap`] that may go, until none can. The
+    /// points are all out (or the carving stalled), so nothing but long edges goes: the
+    /// surface is not dented between its points.
+    fn mend(&mut self) {
+        let mut heap: BinaryHeap<Candidate> = (0..self.tets.cells.len() as u32)
+            .filter_map(|c| {
+                let length = self.long_open(c as usize)?;
+                Some(Candidate { length, cell: c })
+            })
+            .collect();
+        while let Some(top) = heap.pop() {
+            let c = top.cell;
+            if self.long_open(c as usize) != Some(top.length) {
+                continue;
+            }
+            let set = match self.rank(c as usize) {
+                Some(_) => vec![c],
+                None => match self.flap(c) {
+                    Some(set) => set,
+                    None => continue,
+                },
+            };
+            for &m in &set {
+                self.remove(m as usize);
+            }
+            for &m in &set {
+                for &n in &self.tets.neighbors[m as usize] {
+                    if let Some(length) =
+                        (n != OUTSIDE).then(|| self.long_open(n as usize)).flatten()
+                    {
+                        heap.push(Candidate { length, cell: n });
+                    }
+                }
+            }
+        }
+    }
+
     fn remove(&mut self, c: usize) {
         let cell = self.tets.cells[c];
         let open: [bool; 4] = std::array::from_fn(|i| self.on_surface(c, i));
@@ -321,6 +457,78 @@ mod tests {
 
     fn carve(pos: &[Point]) -> Sculpted {
         sculpt(pos, &delaunay(pos).unwrap(), &Sampling::over(pos))
+    }
+
+    /// On one cell, the general removal test says what the carving's two rules say
+    /// (one surface facet and its apex off the surface, or two and their far edge off it).
+    #[test]
+    fn removing_one_cell_is_the_single_cell_rules() {
+        let pts = random_on_surface(&dumbbell(), 2000, 5);
+        let t = delaunay(&pts).unwrap();
+        let sampling = Sampling::over(&pts);
+        let mut carver = Carver::new(&pts, &t, &sampling);
+        carver.carve();
+        let (mut allowed, mut checked) = (0, 0);
+        for c in 0..t.cells.len() {
+            if !carver.solid[c] {
+                continue;
+            }
+            let cell = t.cells[c];
+            let open: Vec<usize> = (0..4).filter(|&i| carver.on_surface(c, i)).collect();
+            let rule = match open[..] {
+                [i] => carver.at_vertex[cell[i] as usize] == 0,
+                [i, j] => !carver.at_edge.contains_key(&edge_key(cell[i], cell[j])),
+                _ => false,
+            };
+            let general = flap::removal(
+                &carver.boundary(&[c as u32]),
+                &cell,
+                |v| carver.at_vertex[v as usize] > 0,
+                |e| carver.at_edge.contains_key(&e),
+                |a, b| carver.len(a, b),
+            )
+            .is_some();
+            assert_eq!(general, rule, "cell {c} with {} surface facets", open.len());
+            allowed += usize::from(rule);
+            checked += usize::from(!open.is_empty());
+        }
+        assert!(allowed > 10 && checked > allowed, "{allowed} of {checked}");
+    }
+
+    /// Where the carving left long facets over pinch-blocked cells, the mending takes some
+    /// out in sets of several cells, and the surface stays a ball's.
+    #[test]
+    fn mending_takes_membranes_out_by_several_cells() {
+        // A star-shaped blob's dents: 20 cells under long facets pinch-blocked.
+        let pts = random_on_surface(&crate::data::blob(2), 5000, 1);
+        let t = delaunay(&pts).unwrap();
+        let sampling = Sampling::over(&pts);
+        let mut carver = Carver::new(&pts, &t, &sampling);
+        carver.carve();
+        let long = |carver: &Carver| {
+            (0..t.cells.len())
+                .filter(|&c| carver.long_open(c).is_some())
+                .count()
+        };
+        let before = long(&carver);
+        let blocked: Vec<u32> = (0..t.cells.len() as u32)
+            .filter(|&c| {
+                carver.long_open(c as usize).is_some() && carver.rank(c as usize).is_none()
+            })
+            .collect();
+        let flaps = blocked
+            .iter()
+            .filter(|&&c| carver.flap(c).is_some())
+            .count();
+        carver.mend();
+        let after = long(&carver);
+        let s = carver.finish();
+        assert_valid(&pts, &s);
+        assert!(
+            flaps * 2 > blocked.len() && after * 2 < before,
+            "{before} -> {after} long, {flaps} of {} blocked in a set",
+            blocked.len()
+        );
     }
 
     #[test]
