@@ -22,6 +22,14 @@
 //! once every point is out: beyond that it would only dent the surface between its points.
 //! Points it cannot uncover (the pinches of sculpting, where a vertex is already out) are
 //! left to the completion.
+//!
+//! Then the membranes: facets with a long edge (in repair's sense) left stretched over a
+//! concavity whose points came out from another side, so that their cells are
+//! pinch-blocked. Those cells go together with up to three neighbours when the set meets
+//! the surface in one disk ([`flap`]), which the single-cell rules cannot see; on 50,000
+//! random points of CGAL's camel this took the sculpted surface's area from 2.12 to 1.99
+//! (the truth's: 1.23) and, after repair, the Hausdorff distance from 144 ‰ to 16 ‰ in
+//! half the time, since repair had far less to mend.
 
 mod flap;
 
