@@ -54,8 +54,8 @@ use crate::kernel::{Tetrahedralization, OUTSIDE};
 const FLIP_STRETCH: f64 = 1.5;
 
 /// The most cells the mending takes out at once. On camel's 50,000 random points, sets of
-/// up to 4 took 278 pinch-blocked cells out and let 710 single cells follow; up to 6 took
-/// 2 % more in five times the time.
+/// up to 4 took 278 pinch-blocked cells out and let 710 single cells follow; up to 6 left
+/// a tenth fewer blocked (area 1.99 → 1.92) in ten times the time.
 const FLAP: usize = 4;
 
 /// The carved surface and the points it left inside.
