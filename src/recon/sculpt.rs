@@ -628,5 +628,20 @@ mod tests {
             let s = sculpt(&distinct, &t, &Sampling::over(&distinct));
             assert_valid(&distinct, &s);
         }
+
+        /// Samples of dented shapes, where the mending takes sets of cells out: the surface
+        /// stays a ball's and keeps every point the carving had put on it.
+        #[test]
+        fn mending_keeps_a_closed_genus0_surface(shape in 0u64..40, seed in 0u64..1000) {
+            let pts = random_on_surface(&crate::data::blob(shape), 2000, seed);
+            let t = delaunay(&pts).unwrap();
+            let sampling = Sampling::over(&pts);
+            let mut carver = Carver::new(&pts, &t, &sampling);
+            carver.carve();
+            let out: Vec<bool> = carver.at_vertex.iter().map(|&n| n > 0).collect();
+            carver.mend();
+            prop_assert!(carver.at_vertex.iter().zip(&out).all(|(&n, &was)| n > 0 || !was));
+            assert_valid(&pts, &carver.finish());
+        }
     }
 }
