@@ -258,6 +258,11 @@ impl<'a> Carver<'a> {
                 continue;
             }
             self.remove(c);
+            for n in self.tets.neighbors[c] {
+                if n != OUTSIDE {
+                    self.offer(n);
+                }
+            }
         }
     }
 
@@ -391,6 +396,8 @@ impl<'a> Carver<'a> {
         }
     }
 
+    /// Takes cell `c` out of the solid and its facets into the surface counts. The caller
+    /// offers the neighbours: the carving and the mending rank them differently.
     fn remove(&mut self, c: usize) {
         let cell = self.tets.cells[c];
         let open: [bool; 4] = std::array::from_fn(|i| self.on_surface(c, i));
@@ -408,11 +415,6 @@ impl<'a> Carver<'a> {
             .filter(|&k| was_buried[k] && self.at_vertex[cell[k] as usize] > 0)
             .count();
         self.solid[c] = false;
-        for &n in &self.tets.neighbors[c] {
-            if n != OUTSIDE {
-                self.offer(n);
-            }
-        }
     }
 
     fn finish(self) -> Sculpted {
