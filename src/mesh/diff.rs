@@ -31,6 +31,33 @@ impl Mesh {
         changed
     }
 
+    /// The triangles `before` has and `self` has not, then those `self` has and `before` has
+    /// not, each as its sorted corners: what an edit replaced, without the faces it only
+    /// moved to another slot (a vertex removal fills the gap it leaves with the last face).
+    pub fn replaced_triangles(&self, before: &Mesh) -> (Vec<[VertexId; 3]>, Vec<[VertexId; 3]>) {
+        let changed = self.changed_faces(before);
+        let corners = |m: &Mesh| {
+            let mut out: Vec<[VertexId; 3]> = changed
+                .iter()
+                .filter_map(|&f| m.slot(f))
+                .map(|mut c| {
+                    c.sort_unstable();
+                    c
+                })
+                .collect();
+            out.sort_unstable();
+            out
+        };
+        let (was, now) = (corners(before), corners(self));
+        let only = |x: &[[VertexId; 3]], y: &[[VertexId; 3]]| {
+            x.iter()
+                .filter(|c| y.binary_search(c).is_err())
+                .copied()
+                .collect()
+        };
+        (only(&was, &now), only(&now, &was))
+    }
+
     /// The edges at the vertices marked in `marked`, each once, by its smaller half-edge
     /// (as [`Mesh::edges`] gives it).
     pub fn edges_at(&self, marked: &[bool]) -> Vec<HalfEdgeId> {
@@ -102,5 +129,39 @@ mod tests {
                 assert!(changed[v as usize], "vertex {v}");
             }
         }
+    }
+
+    #[test]
+    fn replaced_triangles_leave_out_the_faces_only_moved() {
+        let before = octahedron();
+        let mut m = before.clone();
+        let h = m.outgoing(0).next().unwrap();
+        m.flip(h).unwrap();
+        let r = m.remove_vertex(0).unwrap();
+        assert!(
+            !r.moved.is_empty(),
+            "the test needs a face moved to another slot"
+        );
+        let (gone, made) = m.replaced_triangles(&before);
+        let set = |mesh: &super::Mesh| {
+            let mut f: Vec<[u32; 3]> = (0..mesh.n_faces() as u32)
+                .map(|f| {
+                    let mut c = mesh.face(f);
+                    c.sort_unstable();
+                    c
+                })
+                .collect();
+            f.sort_unstable();
+            f
+        };
+        let (was, now) = (set(&before), set(&m));
+        let want_gone: Vec<[u32; 3]> = was.iter().filter(|c| !now.contains(c)).copied().collect();
+        let want_made: Vec<[u32; 3]> = now.iter().filter(|c| !was.contains(c)).copied().collect();
+        assert_eq!(gone, want_gone);
+        assert_eq!(made, want_made);
+        // The four faces at 0 went; the flip made one face without 0, the removal one more.
+        assert_eq!((gone.len(), made.len()), (4, 2));
+        assert!(gone.iter().all(|c| c.contains(&0)));
+        assert!(m.replaced_triangles(&m).0.is_empty());
     }
 }

@@ -8,6 +8,7 @@ mod insert;
 mod long_edges;
 pub mod merge;
 mod mesh_vertices;
+mod misfit;
 pub mod optimize;
 pub mod oracle;
 mod overlay;

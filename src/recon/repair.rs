@@ -15,12 +15,18 @@
 //! back into the faces nearest them (coarse to fine; a hanging piece front by front from
 //! where it meets the rest), and the region is optimised again.
 //!
-//! A pass is kept only if it shortens the long edges without raising the criterion's energy;
-//! otherwise the mesh is restored, so repair never makes a result worse by either measure and
-//! never loses a point. (Shorter edges alone are not enough: on a sphere cut by 40 x-planes
-//! re-inserting a cap shortened them but folded the cap, doubling the Hausdorff distance and
-//! raising the mean-curvature energy by 19 %.) "Long" is relative to each endpoint's distance
-//! to its 8th nearest point, which adapts to varying density.
+//! A pass is kept only if the faces it made lie closer to the points than the faces it
+//! replaced ([`super::misfit`]: the squared distance to the nearest point, integrated over
+//! their area) and the criterion's energy did not rise; otherwise the mesh is restored, so
+//! repair never makes a result worse by either measure and never loses a point. (Closeness
+//! alone is not enough: a folded cap lies on its points too. On a sphere cut by 40 x-planes
+//! re-inserting a cap folded it, doubling the Hausdorff distance and raising the
+//! mean-curvature energy by 19 %.) Until stop 20 a pass had to shorten the long edges
+//! instead; on bunny00 cut by 100 planes the first pass mended the worst membrane (its
+//! longest edge 0.79 → 0.57) but left more edges slightly long across the slice gaps, was
+//! refused, and its region stayed blocked: 108 ‰ from the truth, 5.1 ‰ with this rule
+//! (the README's *Dense samples*). "Long" edges still find the regions; "long" is relative
+//! to each endpoint's distance to its 8th nearest point, which adapts to varying density.
 
 use crate::geometry::Point;
 use crate::kernel::collinear;
@@ -28,6 +34,7 @@ use crate::mesh::{HalfEdgeId, Mesh, VertexId};
 
 use super::completion::complete;
 use super::long_edges::{is_stray, Long, Sampling, Target};
+use super::misfit::misfit;
 use super::optimize::{flip_is_legal, FlipSession, OptimizeSettings};
 use super::oracle::ContactOracle;
 use super::reorder::coarse_levels;
@@ -78,10 +85,6 @@ pub struct RepairStats {
     pub strays_before: u64,
     /// Long edges at stray points after.
     pub strays_after: u64,
-}
-
-fn total_excess(edges: &[(f64, HalfEdgeId)]) -> f64 {
-    edges.iter().map(|e| e.0).sum()
 }
 
 /// Flips `v` down to degree 3 (shortest new edge first, every flip exact-checked) and removes
@@ -226,7 +229,7 @@ fn fronts(sampling: &Sampling, removed: &[VertexId]) -> Vec<Vec<u32>> {
 }
 
 /// Repairs `mesh` (every point of `pos` a vertex) region by region, keeping the passes that
-/// shorten the long edges without raising the energy: membranes, then hanging pieces and
+/// bring the surface closer to the points without raising the energy: membranes, then hanging pieces and
 /// bridges (in the better of two orders), then stray points, each with its own budget, so
 /// passes refused over one kind never use up another's.
 pub(super) fn repair(
@@ -406,11 +409,13 @@ impl Context<'_> {
             };
             let kept = match pass(mesh, pos, oracle, &targets, regrow, settings, flips) {
                 Ok(Some(n)) => {
-                    let now = long.after(&saved_mesh, mesh, pos, sampling, target);
                     let e = settings.criterion.energy(mesh, pos);
-                    let better =
-                        total_excess(&now.edges) < total_excess(&long.edges) && e <= energy;
+                    let (gone, made) = mesh.replaced_triangles(&saved_mesh);
+                    let closer =
+                        misfit(pos, &sampling.tree, &made) < misfit(pos, &sampling.tree, &gone);
+                    let better = closer && e <= energy;
                     if better {
+                        let now = long.after(&saved_mesh, mesh, pos, sampling, target);
                         (long, energy) = (now, e);
                         out.passes += 1;
                         out.reinserted += n;
@@ -597,11 +602,11 @@ mod tests {
     }
 
     #[test]
-    fn repair_shortens_long_edges_and_brings_the_mesh_closer() {
-        // A sample on which repair keeps a pass (seed 5's did until the completion's site
-        // search changed; it now needs none).
-        let truth = blob(5);
-        let pts = random_on_surface(&truth, 1500, 6);
+    fn repair_brings_the_mesh_closer() {
+        // A sample on which repair keeps passes (blob 5's, seed 6, did until the passes had
+        // to bring the faces closer to the points rather than shorten the long edges).
+        let truth = blob(6);
+        let pts = random_on_surface(&truth, 1500, 5);
         // One start each, so the repair is all that differs.
         let single = ReconOptions {
             starts: crate::recon::Starts::Count(1),
@@ -615,7 +620,6 @@ mod tests {
         let with = reconstruct(&pts, &single, &Silent).unwrap();
         let r = with.report.repair;
         assert!(r.passes > 0 && r.reinserted > 0, "{r:?}");
-        assert!(r.long_edges_after < r.long_edges_before, "{r:?}");
         assert_eq!(with.mesh.vertices.len(), pts.len());
         assert!(with.report.energy_after <= without.report.energy_after * (1.0 + 1e-12));
         let (max0, mean0) = centroid_distances(&without.mesh, &truth);
