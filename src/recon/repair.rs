@@ -17,8 +17,8 @@
 //!
 //! A pass is kept only if the faces it made lie closer to the points than the faces it
 //! replaced ([`super::misfit`]: the squared distance to the nearest point, integrated over
-//! their area) and the criterion's energy did not rise; otherwise the mesh is restored, so
-//! repair never makes a result worse by either measure and never loses a point. (Closeness
+//! their area) and the criterion's energy did not rise (or they are over twice as close:
+//! `FAR_CLOSER`); otherwise the mesh is restored, so repair never loses a point. (Closeness
 //! alone is not enough: a folded cap lies on its points too. On a sphere cut by 40 x-planes
 //! re-inserting a cap folded it, doubling the Hausdorff distance and raising the
 //! mean-curvature energy by 19 %.) Until stop 20 a pass had to shorten the long edges
@@ -53,6 +53,13 @@ const BRIDGE_ENDS: f64 = 3.0;
 /// vertices: 14.3 ‰ uncapped, 4.0 ‰ at 8,192, 0.96 ‰ at 4,096, 21 ‰ at 2,048; a 100k-point
 /// sphere's repair took 29 s instead of 94 s).
 const MAX_REGION: usize = 4096;
+/// A pass whose faces lie this much closer to the points (their misfit below this fraction of
+/// the replaced faces') is kept even if it raised the energy: the energy is there to refuse
+/// folds, and a fold lies on its points, so it cannot make its region that much closer. On
+/// camel's vertices two hanging pieces regrown front by front came 18× and 47× closer at 11 %
+/// and 17 % more energy, and were refused (131 ‰ from the truth; kept, 32.6 ‰). Of the 67
+/// rows of the four CGAL suites this changed no other.
+const FAR_CLOSER: f64 = 0.5;
 /// Refused passes after which repair of one kind gives up.
 const MAX_REFUSED: usize = 3;
 /// Repair takes out at most this many times as many points as there are, in all passes:
@@ -229,9 +236,9 @@ fn fronts(sampling: &Sampling, removed: &[VertexId]) -> Vec<Vec<u32>> {
 }
 
 /// Repairs `mesh` (every point of `pos` a vertex) region by region, keeping the passes that
-/// bring the surface closer to the points without raising the energy: membranes, then hanging pieces and
-/// bridges (in the better of two orders), then stray points, each with its own budget, so
-/// passes refused over one kind never use up another's.
+/// bring the surface closer to the points without raising the energy: membranes, then
+/// hanging pieces and bridges (in the better of two orders), then stray points, each with
+/// its own budget, so passes refused over one kind never use up another's.
 pub(super) fn repair(
     mesh: &mut Mesh,
     pos: &[Point],
@@ -411,9 +418,11 @@ impl Context<'_> {
                 Ok(Some(n)) => {
                     let e = settings.criterion.energy(mesh, pos);
                     let (gone, made) = mesh.replaced_triangles(&saved_mesh);
-                    let closer =
-                        misfit(pos, &sampling.tree, &made) < misfit(pos, &sampling.tree, &gone);
-                    let better = closer && e <= energy;
+                    let (was, now) = (
+                        misfit(pos, &sampling.tree, &gone),
+                        misfit(pos, &sampling.tree, &made),
+                    );
+                    let better = now < was && (e <= energy || now < FAR_CLOSER * was);
                     if better {
                         let now = long.after(&saved_mesh, mesh, pos, sampling, target);
                         (long, energy) = (now, e);
