@@ -104,14 +104,21 @@ mod tests {
         assert_eq!(listed.len(), 11);
     }
 
-    #[test]
-    fn a_removed_vertex_and_the_faces_moved_to_other_slots_are_changed() {
+    /// The octahedron, and it with vertex 0 flipped down to degree 3 and removed, which moves
+    /// a face to another slot.
+    fn without_vertex_0() -> (super::Mesh, super::Mesh) {
         let before = octahedron();
         let mut m = before.clone();
-        // Flip vertex 0 down to degree 3, then remove it.
         let h = m.outgoing(0).next().unwrap();
         m.flip(h).unwrap();
-        m.remove_vertex(0).unwrap();
+        let r = m.remove_vertex(0).unwrap();
+        assert!(!r.moved.is_empty(), "the tests need a face moved");
+        (before, m)
+    }
+
+    #[test]
+    fn a_removed_vertex_and_the_faces_moved_to_other_slots_are_changed() {
+        let (before, m) = without_vertex_0();
         let changed = m.changed_vertices(&before);
         assert!(changed[0]);
         assert!(m.is_isolated(0));
@@ -133,15 +140,7 @@ mod tests {
 
     #[test]
     fn replaced_triangles_leave_out_the_faces_only_moved() {
-        let before = octahedron();
-        let mut m = before.clone();
-        let h = m.outgoing(0).next().unwrap();
-        m.flip(h).unwrap();
-        let r = m.remove_vertex(0).unwrap();
-        assert!(
-            !r.moved.is_empty(),
-            "the test needs a face moved to another slot"
-        );
+        let (before, m) = without_vertex_0();
         let (gone, made) = m.replaced_triangles(&before);
         let set = |mesh: &super::Mesh| {
             let mut f: Vec<[u32; 3]> = (0..mesh.n_faces() as u32)

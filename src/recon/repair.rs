@@ -56,9 +56,9 @@ const MAX_REGION: usize = 4096;
 /// A pass whose faces lie this much closer to the points (their misfit below this fraction of
 /// the replaced faces') is kept even if it raised the energy: the energy is there to refuse
 /// folds, and a fold lies on its points, so it cannot make its region that much closer. On
-/// camel's vertices two hanging pieces regrown front by front came 18× and 47× closer at 11 %
-/// and 17 % more energy, and were refused (131 ‰ from the truth; kept, 32.6 ‰). Of the 67
-/// rows of the four CGAL suites this changed no other.
+/// camel's vertices two hanging pieces regrown front by front came 18× and 47× closer at 17 %
+/// and 11 % more energy, and were refused (131 ‰ from the truth; kept, 32.6 ‰). Of the 52
+/// rows of the dense and the three CGAL suites this changed no other.
 const FAR_CLOSER: f64 = 0.5;
 /// Refused passes after which repair of one kind gives up.
 const MAX_REFUSED: usize = 3;
