@@ -53,15 +53,35 @@ pub fn cgal_data_root(start: &Path) -> PathBuf {
     PathBuf::from(".cache/cgal/data")
 }
 
+/// The semi-axes of the ellipsoid shape.
+const ELLIPSOID: [f64; 3] = [1.0, 0.7, 0.5];
+
 /// The generated mesh of a shape.
 pub fn shape_mesh(shape: Shape) -> IndexedMesh {
     match shape {
         Shape::Sphere => data::sphere(1.0),
-        Shape::Ellipsoid => data::ellipsoid(1.0, 0.7, 0.5),
+        Shape::Ellipsoid => data::ellipsoid(ELLIPSOID[0], ELLIPSOID[1], ELLIPSOID[2]),
         Shape::Cube => data::cube(2.0),
         Shape::TiltedCube => data::tilted_cube(2.0),
         Shape::Dumbbell => data::dumbbell(),
         Shape::Blob => data::blob(0),
+    }
+}
+
+/// Moves the points of a random sample from the shape's mesh onto the surface it stands
+/// for, where that is a formula. From 100k points on, several points of a sample of the
+/// 50k-face sphere share one flat facet, which no scan of a round object has: the growth
+/// suite then measured how the optimiser undoes folds on flat facets (564k flips of 1M
+/// points), not what a sphere costs. Slices stay on the mesh: they must stay in their planes.
+fn onto_true_surface(shape: Shape, points: &mut [Point]) {
+    let axes = match shape {
+        Shape::Sphere => [1.0; 3],
+        Shape::Ellipsoid => ELLIPSOID,
+        _ => return,
+    };
+    for p in points {
+        let q: f64 = (0..3).map(|k| (p[k] / axes[k]).powi(2)).sum();
+        *p = Point::from(p.coords / q.sqrt());
     }
 }
 
@@ -84,11 +104,20 @@ impl Dataset {
                     .map_err(fail)?;
                 ("file", p.points, truth)
             }
-            Source::Recipe { mesh, sample } => {
-                let mesh = load_mesh(mesh, base).map_err(fail)?;
+            Source::Recipe {
+                mesh: mesh_ref,
+                sample,
+            } => {
+                let mesh = load_mesh(mesh_ref, base).map_err(fail)?;
                 let points = match *sample {
                     Sample::Vertices => data::vertices(&mesh),
-                    Sample::Random { n, seed } => data::random_on_surface(&mesh, n, seed),
+                    Sample::Random { n, seed } => {
+                        let mut points = data::random_on_surface(&mesh, n, seed);
+                        if let MeshRef::Shape(shape) = mesh_ref {
+                            onto_true_surface(*shape, &mut points);
+                        }
+                        points
+                    }
                     Sample::Slices { k, axis, spacing } => data::slices(&mesh, k, axis, spacing),
                 };
                 (sample.kind(), points, Some(mesh))
@@ -147,4 +176,31 @@ fn load_mesh(r: &MeshRef, base: &Path) -> Result<IndexedMesh, String> {
     io::read_mesh(&path, None)
         .map(|(m, _)| m)
         .map_err(|e| explain(&path, e))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn random_samples_of_round_shapes_lie_on_the_true_surface() {
+        for (shape, axes) in [(Shape::Sphere, [1.0; 3]), (Shape::Ellipsoid, ELLIPSOID)] {
+            let mesh = shape_mesh(shape);
+            let on_mesh = data::random_on_surface(&mesh, 2000, 3);
+            let mut points = on_mesh.clone();
+            onto_true_surface(shape, &mut points);
+            let mut moved = 0.0f64;
+            for (p, q) in points.iter().zip(&on_mesh) {
+                let level: f64 = (0..3).map(|k| (p[k] / axes[k]).powi(2)).sum();
+                assert!((level - 1.0).abs() < 1e-12, "{shape:?}: {level}");
+                moved = moved.max((p - q).norm());
+            }
+            // The 50k facets' sagitta: the sample is the mesh's, only lifted onto the surface.
+            assert!(moved > 0.0 && moved < 1e-3, "{shape:?}: moved {moved}");
+        }
+        let cube = data::random_on_surface(&shape_mesh(Shape::Cube), 100, 3);
+        let mut points = cube.clone();
+        onto_true_surface(Shape::Cube, &mut points);
+        assert_eq!(points, cube);
+    }
 }

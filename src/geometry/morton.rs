@@ -40,20 +40,29 @@ impl MortonKeys {
 
 /// The permutation that sorts `ids` by the Morton keys of their points `pos[id]` within
 /// the points' bounding box (ties by position in `ids`).
+///
+/// Reads the points where they are: a copy of 1M of them was a 24 MB block freed just
+/// before the Delaunay tetrahedralisation, which led glibc to keep the tetrahedralisation's
+/// freed memory too (the 1M run's peak 0.97 → 1.39 GB).
 pub fn space_order(pos: &[Point], ids: impl Iterator<Item = u32>) -> Vec<usize> {
-    let points: Vec<Point> = ids.map(|i| pos[i as usize]).collect();
-    let Some((lo, hi)) = super::bounding_box(&points) else {
+    let ids: Vec<u32> = ids.collect();
+    let at = |i: &u32| &pos[*i as usize];
+    let Some(first) = ids.first().map(at) else {
         return Vec::new();
     };
+    let (lo, hi) = ids
+        .iter()
+        .map(at)
+        .fold((*first, *first), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
     let keys = MortonKeys::new(lo, hi);
     // In parallel: the optimiser sorts every edge of a 1M-point mesh this way once per pass.
-    let mut keyed: Vec<(u64, usize)> = points
+    let mut keyed: Vec<(u64, u32)> = ids
         .par_iter()
         .enumerate()
-        .map(|(i, p)| (keys.key(p), i))
+        .map(|(k, i)| (keys.key(at(i)), k as u32))
         .collect();
     keyed.par_sort_unstable();
-    keyed.into_iter().map(|(_, i)| i).collect()
+    keyed.into_iter().map(|(_, k)| k as usize).collect()
 }
 
 /// The low 21 bits of `x`, two zero bits after each.

@@ -2,6 +2,7 @@
 //! search (Embree), OpenMesh IO and the CGAL baselines, behind safe Rust types. The only
 //! module with FFI or `unsafe`.
 
+mod allocator;
 mod baselines;
 mod delaunay;
 mod ffi;
@@ -10,6 +11,7 @@ mod openmesh;
 mod predicates;
 mod separation;
 
+pub use allocator::return_freed_memory;
 pub use baselines::{baseline, Baseline, BaselineOutput};
 pub use delaunay::{delaunay, Tetrahedralization, OUTSIDE};
 pub use index::MeshIndex;

@@ -15,6 +15,7 @@ mod overlay;
 mod pieces;
 mod pipeline;
 pub mod progress;
+mod renumber;
 pub mod reorder;
 mod repair;
 mod sculpt;

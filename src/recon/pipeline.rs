@@ -18,6 +18,7 @@ use super::merge::merge_points;
 use super::optimize::{optimize, FlipSession, FlipStats, OptimizeSettings, Optimizer};
 use super::oracle::ContactOracle;
 use super::progress::Progress;
+use super::renumber::Renumbering;
 use super::reorder::{coarse_levels, insertion_order, Order};
 use super::repair::{repair, RepairStats};
 use super::sculpt::sculpt;
@@ -208,13 +209,22 @@ pub fn reconstruct(
             total: points.len(),
         });
     }
+    let ids = Renumbering::in_space_order(&pos);
+    let run_pos = ids.points(&pos);
     let plans = plans(opts, pos.len());
     let mut best: Option<(usize, Mesh, ReconReport)> = None;
     let mut first_error = None;
     // The local spacing depends on the points alone: found once, by the first start that
     // needs it (the sculpted carcase, or repair), for all.
     let sampling = OnceLock::new();
-    let build_one = |plan, progress: &dyn Progress| build(&pos, &sampling, opts, plan, progress);
+    let build_one = |plan, progress: &dyn Progress| {
+        let points = Points {
+            run: &run_pos,
+            merged: &pos,
+            ids: &ids,
+        };
+        build(points, &sampling, opts, plan, progress)
+    };
     // Only the best mesh so far is kept, so memory holds at most three starts' meshes.
     run_all(&plans, progress, build_one, |i, result, seconds| {
         let mut start = StartReport {
@@ -239,7 +249,10 @@ pub fn reconstruct(
                 // Point ids in errors are the input's, not the merged points'.
                 let e = match e {
                     ReconError::Unplaced { points } => ReconError::Unplaced {
-                        points: points.iter().map(|&p| merged.first_input[p]).collect(),
+                        points: points
+                            .iter()
+                            .map(|&p| merged.first_input[ids.merged_id(p as u32) as usize])
+                            .collect(),
                     },
                     other => other,
                 };
@@ -261,8 +274,8 @@ pub fn reconstruct(
     };
 
     let (out, topology) = stage(&mut report, "check", || {
-        let checked = final_check(&mesh, pos)?;
-        Ok((checked, 0, 0))
+        let (checked, topology) = final_check(&mesh, run_pos)?;
+        Ok(((ids.mesh_to_merged(checked, pos), topology), 0, 0))
     })?;
     report.vertices = out.vertices.len();
     report.faces = out.faces.len();
@@ -275,10 +288,20 @@ pub fn reconstruct(
     })
 }
 
+/// The merged points as a start sees them.
+#[derive(Clone, Copy)]
+struct Points<'a> {
+    /// By run id: what every stage works on.
+    run: &'a [Point],
+    /// By merged id: what the insertion orders are defined on.
+    merged: &'a [Point],
+    ids: &'a Renumbering,
+}
+
 /// One start: tetrahedron → carcase → completion (the insertion batches optimised as deep as
-/// `plan` says) → final optimisation → repair, on the merged points `pos`.
+/// `plan` says) → final optimisation → repair, on the run's points; the mesh has run ids.
 fn build(
-    pos: &[Point],
+    points: Points,
     sampling: &OnceLock<Sampling>,
     opts: &ReconOptions,
     plan: StartPlan,
@@ -294,12 +317,20 @@ fn build(
     // The sculpted and the coarse-to-fine starts have no thesis carcase: the points they
     // still hold go through the completion level by level, so the levels are kept.
     let levels = matches!(plan.order, Order::Coarse | Order::Sculpt);
+    let pos = points.run;
     let (order, coarse) = stage(&mut report, "reorder", || {
+        let to_run = |order: Vec<u32>| -> Vec<u32> {
+            order.into_iter().map(|m| points.ids.run_id(m)).collect()
+        };
         let r = if levels {
-            let l = coarse_levels(pos, opts.seed);
+            let l: Vec<Vec<u32>> = coarse_levels(points.merged, opts.seed)
+                .into_iter()
+                .map(to_run)
+                .collect();
             (l.concat(), l)
         } else {
-            (insertion_order(pos, plan.order, opts.seed), Vec::new())
+            let order = insertion_order(points.merged, plan.order, opts.seed);
+            (to_run(order), Vec::new())
         };
         Ok((r, 0, 0))
     })?;
@@ -418,7 +449,14 @@ fn sculpted_carcase(
         || sampling.get_or_init(|| Sampling::over(pos)),
     );
     let tets = tets.map_err(|_| ReconError::Coplanar(pos.len()))?;
-    let s = sculpt(pos, &tets, sampling);
+    let mut s = sculpt(pos, &tets, sampling);
+    // By lowest corner, so that with the points in space order the faces are too, and the
+    // half-edges and the flip search's memo entries of one neighbourhood share cache lines
+    // (1M points of a sphere: optimisation 38.5 → 25.7 s).
+    s.faces
+        .sort_unstable_by_key(|f| (f.iter().copied().min(), *f));
+    drop(tets);
+    crate::kernel::return_freed_memory();
     let mesh = Mesh::from_faces(pos.len(), &s.faces).expect("a carved ball's surface is a mesh");
     Ok((mesh, s.inside))
 }
