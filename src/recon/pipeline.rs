@@ -217,14 +217,8 @@ pub fn reconstruct(
     // The local spacing depends on the points alone: found once, by the first start that
     // needs it (the sculpted carcase, or repair), for all.
     let sampling = OnceLock::new();
-    let build_one = |plan, progress: &dyn Progress| {
-        let points = Points {
-            run: &run_pos,
-            merged: &pos,
-            ids: &ids,
-        };
-        build(points, &sampling, opts, plan, progress)
-    };
+    let build_one =
+        |plan, progress: &dyn Progress| build((&run_pos, &ids), &sampling, opts, plan, progress);
     // Only the best mesh so far is kept, so memory holds at most three starts' meshes.
     run_all(&plans, progress, build_one, |i, result, seconds| {
         let mut start = StartReport {
@@ -288,15 +282,8 @@ pub fn reconstruct(
     })
 }
 
-/// The merged points as a start sees them.
-#[derive(Clone, Copy)]
-struct Points<'a> {
-    /// By run id: what every stage works on.
-    run: &'a [Point],
-    /// By merged id: what the insertion orders are defined on.
-    merged: &'a [Point],
-    ids: &'a Renumbering,
-}
+/// The merged points by run id, and the run ids of the merged points (for `--order input`).
+type Points<'a> = (&'a [Point], &'a Renumbering);
 
 /// One start: tetrahedron → carcase → completion (the insertion batches optimised as deep as
 /// `plan` says) → final optimisation → repair, on the run's points; the mesh has run ids.
@@ -317,20 +304,16 @@ fn build(
     // The sculpted and the coarse-to-fine starts have no thesis carcase: the points they
     // still hold go through the completion level by level, so the levels are kept.
     let levels = matches!(plan.order, Order::Coarse | Order::Sculpt);
-    let pos = points.run;
+    let (pos, ids) = points;
     let (order, coarse) = stage(&mut report, "reorder", || {
-        let to_run = |order: Vec<u32>| -> Vec<u32> {
-            order.into_iter().map(|m| points.ids.run_id(m)).collect()
-        };
         let r = if levels {
-            let l: Vec<Vec<u32>> = coarse_levels(points.merged, opts.seed)
-                .into_iter()
-                .map(to_run)
-                .collect();
+            let l = coarse_levels(pos, opts.seed);
             (l.concat(), l)
+        } else if plan.order == Order::Input {
+            let n = pos.len() as u32;
+            ((0..n).map(|m| ids.run_id(m)).collect(), Vec::new())
         } else {
-            let order = insertion_order(points.merged, plan.order, opts.seed);
-            (to_run(order), Vec::new())
+            (insertion_order(pos, plan.order, opts.seed), Vec::new())
         };
         Ok((r, 0, 0))
     })?;
@@ -591,6 +574,51 @@ mod tests {
         let (before, after) = (r.report.energy_before, r.report.energy_after);
         // Equal up to the rounding of summing the same terms in another order.
         assert!(after <= before * (1.0 + 1e-12), "{before} -> {after}");
+    }
+
+    #[test]
+    fn the_mesh_depends_on_the_points_not_on_the_order_a_file_lists_them() {
+        use rand::{seq::SliceRandom, SeedableRng};
+        let truth = crate::data::blob(4);
+        let pts = crate::data::random_on_surface(&truth, 500, 4);
+        let mut shuffled = pts.clone();
+        shuffled.shuffle(&mut rand_chacha::ChaCha8Rng::seed_from_u64(9));
+        assert_ne!(shuffled, pts);
+        // Faces as the coordinates of their corners, turned to start at the least.
+        let triangles = |m: &IndexedMesh| {
+            let mut t: Vec<[[u64; 3]; 3]> = m
+                .faces
+                .iter()
+                .map(|f| {
+                    let mut c = f.map(|v| m.vertices[v as usize].coords.map(f64::to_bits).into());
+                    let k = (0..3).min_by_key(|&i| c[i]).unwrap();
+                    c.rotate_left(k);
+                    c
+                })
+                .collect();
+            t.sort_unstable();
+            t
+        };
+        let options = ReconOptions::default();
+        let a = reconstruct(&pts, &options, &Silent).unwrap();
+        let b = reconstruct(&shuffled, &options, &Silent).unwrap();
+        // Written in each file's own order, and the same surface.
+        assert_eq!(a.mesh.vertices, pts);
+        assert_eq!(b.mesh.vertices, shuffled);
+        assert_eq!(triangles(&a.mesh), triangles(&b.mesh));
+        assert_eq!(
+            a.report.energy_after.to_bits(),
+            b.report.energy_after.to_bits()
+        );
+        // `--order input` follows the file.
+        let input = ReconOptions {
+            order: Order::Input,
+            starts: Starts::Count(1),
+            ..options
+        };
+        let c = reconstruct(&pts, &input, &Silent).unwrap();
+        let d = reconstruct(&shuffled, &input, &Silent).unwrap();
+        assert_ne!(triangles(&c.mesh), triangles(&d.mesh));
     }
 
     #[test]

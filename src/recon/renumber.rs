@@ -7,9 +7,10 @@
 //! order, renumbering the points and then the faces took a run from 71.6 s to 47.4 s
 //! (optimisation 43.5 → 25.7 s), with the same energy to 14 digits.
 //!
-//! What the user sees is unchanged: orders that mean something in input ids (`--order
-//! input`, the seeded random order, the thesis' order with its ties) are computed on the
-//! merged points and carried over, and the mesh written has the merged points' numbering.
+//! Every stage works on run ids, so the mesh depends on the point set, not on the order
+//! a file lists it in (only `--order input` follows the file, and of points closer than
+//! `--merge-tol` the first listed stands for the rest); the mesh written has the merged
+//! points' numbering, in the file's order.
 
 use crate::geometry::morton::space_order;
 use crate::geometry::{IndexedMesh, Point};
