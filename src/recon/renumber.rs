@@ -4,16 +4,16 @@
 //! face and half-edge id, while it works its way through space. With the ids in input order
 //! (a scanner's, or random), neighbours in space lie megabytes apart in memory; numbered
 //! along a Morton curve they share cache lines. On 1M points of a sphere given in random
-//! order, renumbering the points and then the faces took a run from 71.6 s to 47.4 s
-//! (optimisation 43.5 → 25.7 s), with the same energy to 14 digits.
+//! order, renumbering the points and then the faces took a run from 71.6 s to 48.2 s
+//! (optimisation 43.5 → 25.8 s), with the same energy to 13 digits.
 //!
 //! Every stage works on run ids, so the mesh depends on the point set, not on the order
 //! a file lists it in (only `--order input` follows the file, and of points closer than
 //! `--merge-tol` the first listed stands for the rest); the mesh written has the merged
 //! points' numbering, in the file's order.
 
-use crate::geometry::morton::space_order;
-use crate::geometry::{IndexedMesh, Point};
+use crate::geometry::morton::MortonKeys;
+use crate::geometry::{bounding_box, IndexedMesh, Point};
 
 /// A bijection between the merged points' ids and the run's.
 pub struct Renumbering {
@@ -24,12 +24,28 @@ pub struct Renumbering {
 }
 
 impl Renumbering {
-    /// The run ids of `points`: their ranks along a Morton curve through their bounding box.
+    /// The run ids of `points`: their ranks along a Morton curve through their bounding box,
+    /// points in one cell of the curve by their coordinates, so that the ranks depend on
+    /// the points alone (`points` are distinct).
     pub fn in_space_order(points: &[Point]) -> Renumbering {
-        let merged: Vec<u32> = space_order(points, 0..points.len() as u32)
-            .into_iter()
-            .map(|i| i as u32)
+        use rayon::prelude::*;
+        let Some((lo, hi)) = bounding_box(points) else {
+            return Renumbering {
+                merged: Vec::new(),
+                run: Vec::new(),
+            };
+        };
+        let keys = MortonKeys::new(lo, hi);
+        let mut keyed: Vec<(u64, [u64; 3], u32)> = points
+            .par_iter()
+            .enumerate()
+            .map(|(i, p)| {
+                let bits = [p.x, p.y, p.z].map(|c| (c + 0.0).to_bits());
+                (keys.key(p), bits, i as u32)
+            })
             .collect();
+        keyed.par_sort_unstable();
+        let merged: Vec<u32> = keyed.into_iter().map(|(_, _, i)| i).collect();
         let mut run = vec![0; merged.len()];
         for (r, &m) in merged.iter().enumerate() {
             run[m as usize] = r as u32;
@@ -90,6 +106,23 @@ mod tests {
             assert_eq!(r.merged_id(id), m);
             assert_eq!(run[id as usize], pts[m as usize]);
         }
+    }
+
+    #[test]
+    fn run_ids_do_not_depend_on_the_order_of_the_points() {
+        // Points in one cell of the curve (1e-9 apart in a unit box: 2²¹ cells per axis).
+        let mut pts = scattered(300);
+        let base = pts[0];
+        for k in 1..6 {
+            pts.push(base + nalgebra::Vector3::new(1e-9 * k as f64, 0.0, -1e-9 * k as f64));
+        }
+        let mut reversed = pts.clone();
+        reversed.reverse();
+        let (a, b) = (
+            Renumbering::in_space_order(&pts),
+            Renumbering::in_space_order(&reversed),
+        );
+        assert_eq!(a.points(&pts), b.points(&reversed));
     }
 
     #[test]
