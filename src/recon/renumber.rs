@@ -12,8 +12,8 @@
 //! `--merge-tol` the first listed stands for the rest); the mesh written has the merged
 //! points' numbering, in the file's order.
 
-use crate::geometry::morton::MortonKeys;
-use crate::geometry::{bounding_box, IndexedMesh, Point};
+use crate::geometry::morton::space_order;
+use crate::geometry::{IndexedMesh, Point};
 
 /// A bijection between the merged points' ids and the run's.
 pub struct Renumbering {
@@ -29,23 +29,17 @@ impl Renumbering {
     /// the points alone (`points` are distinct).
     pub fn in_space_order(points: &[Point]) -> Renumbering {
         use rayon::prelude::*;
-        let Some((lo, hi)) = bounding_box(points) else {
-            return Renumbering {
-                merged: Vec::new(),
-                run: Vec::new(),
-            };
+        // `space_order` keeps ties in the order given: give them by coordinates.
+        let bits = |i: &u32| {
+            let p = points[*i as usize];
+            [p.x, p.y, p.z].map(|c| (c + 0.0).to_bits())
         };
-        let keys = MortonKeys::new(lo, hi);
-        let mut keyed: Vec<(u64, [u64; 3], u32)> = points
-            .par_iter()
-            .enumerate()
-            .map(|(i, p)| {
-                let bits = [p.x, p.y, p.z].map(|c| (c + 0.0).to_bits());
-                (keys.key(p), bits, i as u32)
-            })
+        let mut by_coordinates: Vec<u32> = (0..points.len() as u32).collect();
+        by_coordinates.par_sort_unstable_by_key(bits);
+        let merged: Vec<u32> = space_order(points, by_coordinates.iter().copied())
+            .into_iter()
+            .map(|k| by_coordinates[k])
             .collect();
-        keyed.par_sort_unstable();
-        let merged: Vec<u32> = keyed.into_iter().map(|(_, _, i)| i).collect();
         let mut run = vec![0; merged.len()];
         for (r, &m) in merged.iter().enumerate() {
             run[m as usize] = r as u32;
