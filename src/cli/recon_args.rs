@@ -22,7 +22,8 @@ pub struct ReconOptArgs {
     /// --starts 1 about a tenth of four starts' time).
     #[arg(long, value_enum, default_value = "thesis")]
     pub order: OrderArg,
-    /// Seed for --order random.
+    /// Seed of --order random and of the coarse-to-fine order (also of the points the
+    /// sculpted carcase leaves inside); draws of one start use this seed and the next.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// Points per carcase batch (a number, or "all"); the mesh is optimised after each.
@@ -45,7 +46,8 @@ pub struct ReconOptArgs {
     /// the thesis' single run; then the other --ranking, then coarse to fine (--order
     /// coarse) and the sculpted carcase (--order sculpt), both optimised at most 2 flips
     /// deep while inserting (different paths, often a much better result). Default: 4, or
-    /// on inputs of 20,000 points or more 1 (the sculpted start, or the --order chosen).
+    /// on inputs of 20,000 points or more two draws of one start (the sculpted start, or
+    /// the --order chosen) with --seed and the next seed, one where the seed orders nothing.
     #[arg(long, value_parser = clap::value_parser!(u8).range(1..=4))]
     pub starts: Option<u8>,
 }

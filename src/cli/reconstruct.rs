@@ -6,7 +6,7 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use carcase::geometry::criteria::Criterion;
 use carcase::io::{self, Format};
-use carcase::recon::starts::ONE_START_FROM;
+use carcase::recon::starts::{DRAWS, ONE_START_FROM};
 use carcase::recon::{reconstruct, Optimizer, Starts};
 use clap::{Args, ValueEnum};
 use serde_json::json;
@@ -191,8 +191,10 @@ pub fn run(args: &ReconstructArgs) -> Result<()> {
         }
         if r.starts.len() == 1 && opts.starts == Starts::Auto {
             println!(
-                "starts              1 ({} order): inputs of {ONE_START_FROM} points or more run one start by default; --starts 4 runs four",
-                format!("{:?}", r.starts[0].order).to_lowercase()
+                "starts              1 ({} order): inputs of {ONE_START_FROM} points or more run {DRAWS} draws of one start (seeds {}, {}, …), or one where the seed orders nothing; --starts 4 runs four",
+                format!("{:?}", r.starts[0].order).to_lowercase(),
+                opts.seed,
+                opts.seed.wrapping_add(1)
             );
         }
         if r.starts.len() > 1 {
@@ -201,8 +203,8 @@ pub fn run(args: &ReconstructArgs) -> Result<()> {
                 .iter()
                 .map(|s| {
                     let plan = format!(
-                        "{:?} order, insertion depth {}, {:?}",
-                        s.order, s.insertion_depth, s.ranking
+                        "{:?} order, insertion depth {}, {:?}, seed {}",
+                        s.order, s.insertion_depth, s.ranking, s.seed
                     );
                     match &s.error {
                         None => format!("{:.6} ({})", s.energy, plan.to_lowercase()),

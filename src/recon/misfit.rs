@@ -10,12 +10,46 @@
 //! as the Hausdorff distance is. Long edges, which find the regions, were a poorer judge of
 //! the passes: on a slice stack most of them span the gaps between slices and are the
 //! rule, not a defect (*The repair stage* in the README).
+//!
+//! The same judgement decides which of several starts is kept ([`Fit::replaces`]).
 
 use rayon::prelude::*;
 
 use crate::geometry::kdtree::KdTree;
 use crate::geometry::Point;
-use crate::mesh::VertexId;
+use crate::mesh::{Mesh, VertexId};
+
+/// A triangulation whose faces lie this much closer to the points than another's (their
+/// misfit below this fraction of the faces it replaces) replaces it even at a higher energy:
+/// the energy is there to refuse folds, and a fold lies on its points, so it cannot make its
+/// region that much closer. On camel's vertices two hanging pieces regrown front by front
+/// came 18× and 47× closer at 17 % and 11 % more energy, and were refused by repair (131 ‰
+/// from the truth; kept, 32.6 ‰). Of the 52 rows of the dense and the three CGAL suites
+/// this changed no other.
+pub(super) const FAR_CLOSER: f64 = 0.5;
+
+/// A triangulation of the run's points with its criterion energy, to be judged against
+/// another of the same points.
+pub(super) struct Fit<'a> {
+    pub mesh: &'a Mesh,
+    pub energy: f64,
+}
+
+impl<'a> Fit<'a> {
+    pub fn of(mesh: &'a Mesh, energy: f64) -> Self {
+        Fit { mesh, energy }
+    }
+
+    /// Whether this triangulation should replace `other`: the faces it has and `other` has
+    /// not lie closer to the points than those they replace, and its energy is not higher,
+    /// unless they lie [`FAR_CLOSER`]. Only the faces that differ are compared, so a small
+    /// change is judged by what it changed, not drowned in the rest of the surface.
+    pub fn replaces(&self, other: &Fit, pos: &[Point], tree: &KdTree) -> bool {
+        let (gone, made) = self.mesh.replaced_triangles(other.mesh);
+        let (was, now) = (misfit(pos, tree, &gone), misfit(pos, tree, &made));
+        now < was && (self.energy <= other.energy || now < FAR_CLOSER * was)
+    }
+}
 
 /// ∫ d² dA over `triangles`, d the distance to the nearest point of `tree` (over `pos`):
 /// the area times the mean of d² at the centroid and the three edge midpoints, where a long
@@ -44,6 +78,7 @@ pub(super) fn misfit(pos: &[Point], tree: &KdTree, triangles: &[[VertexId; 3]]) 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::mesh::Mesh;
 
     /// A square grid of `k`×`k` points, `step` apart, in the plane z = `z(x)`.
     fn grid(k: usize, step: f64, z: impl Fn(f64) -> f64) -> Vec<Point> {
@@ -97,5 +132,51 @@ mod tests {
         ];
         let (over, down) = (misfit(&pos, &tree, &membrane), misfit(&pos, &tree, &floor));
         assert!(over > 10.0 * down, "membrane {over}, floor {down}");
+    }
+
+    /// Points on the triangle `t` of `pos`, `k` steps along each side.
+    fn on_triangle(pos: &[Point], t: [u32; 3], k: usize) -> Vec<Point> {
+        let [a, b, c] = t.map(|v| pos[v as usize].coords);
+        let mut out = Vec::new();
+        for i in 0..=k {
+            for j in 0..=k - i {
+                let (u, v) = (i as f64 / k as f64, j as f64 / k as f64);
+                out.push(Point::from(a + (b - a) * u + (c - a) * v));
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn a_triangulation_replaces_another_when_closer_at_no_more_energy_or_far_closer() {
+        let (pos, faces) = crate::geometry::criteria::test_support::octahedron();
+        let surface = Mesh::from_faces(6, &faces).unwrap();
+        // One edge flipped: its two new triangles cut through the solid.
+        let mut cut = surface.clone();
+        cut.flip(0).expect("an octahedron's edges flip");
+        let (gone, made) = cut.replaced_triangles(&surface);
+        assert_eq!((gone.len(), made.len()), (2, 2));
+        // The true surface sampled finely: the octahedron far closer than the cut one.
+        let fine: Vec<Point> = faces
+            .iter()
+            .flat_map(|&t| on_triangle(&pos, t, 40))
+            .collect();
+        let tree = KdTree::over(&fine);
+        let fit = Fit::of;
+        assert!(fit(&surface, 2.0).replaces(&fit(&cut, 1.0), &pos, &tree));
+        assert!(!fit(&cut, 1.0).replaces(&fit(&surface, 2.0), &pos, &tree));
+        assert!(!fit(&surface, 1.0).replaces(&fit(&surface, 2.0), &pos, &tree));
+        // Points on both: the replaced faces sampled more finely than the cut's, so the
+        // octahedron is closer, but not far closer, and then only at no more energy.
+        let mut both: Vec<Point> = gone
+            .iter()
+            .flat_map(|&t| on_triangle(&pos, t, 13))
+            .collect();
+        both.extend(made.iter().flat_map(|&t| on_triangle(&pos, t, 11)));
+        let tree = KdTree::over(&both);
+        let (was, now) = (misfit(&pos, &tree, &made), misfit(&pos, &tree, &gone));
+        assert!(FAR_CLOSER * was < now && now < was, "{now} vs {was}");
+        assert!(fit(&surface, 1.0).replaces(&fit(&cut, 1.0), &pos, &tree));
+        assert!(!fit(&surface, 1.5).replaces(&fit(&cut, 1.0), &pos, &tree));
     }
 }

@@ -15,6 +15,7 @@ use super::carcase::build_carcase;
 use super::completion::complete;
 use super::long_edges::Sampling;
 use super::merge::merge_points;
+use super::misfit::Fit;
 use super::optimize::{optimize, FlipSession, FlipStats, OptimizeSettings, Optimizer};
 use super::oracle::ContactOracle;
 use super::progress::Progress;
@@ -41,7 +42,8 @@ pub enum Batch {
 pub struct ReconOptions {
     /// Insertion order.
     pub order: Order,
-    /// Seed for `Order::Random`.
+    /// Seed of the random and coarse-to-fine orders (and of the order in which the sculpted
+    /// carcase's inside points go in); draws of one start take this seed and the next ones.
     pub seed: u64,
     /// Carcase batch size.
     pub batch: Batch,
@@ -139,6 +141,8 @@ pub struct StartReport {
     pub insertion_depth: usize,
     /// How it ranked visible faces of one kind.
     pub ranking: Ranking,
+    /// Its seed.
+    pub seed: u64,
     /// Its final energy (NaN when it failed).
     pub energy: f64,
     /// Its wall time in seconds (starts run two at a time).
@@ -176,8 +180,9 @@ fn stage<T>(
 
 /// Reconstructs a closed genus-0 embedded mesh through all distinct `points`.
 ///
-/// It builds once per start plan ([`super::starts`]) and keeps the
-/// lowest energy. A start that fails while another succeeds is reported, not fatal.
+/// It builds once per start plan ([`super::starts`]) and keeps the one that fits the points
+/// best ([`Fit::replaces`]: closer to them at no higher energy, or far closer). A start
+/// that fails while another succeeds is reported, not fatal.
 pub fn reconstruct(
     points: &[Point],
     opts: &ReconOptions,
@@ -211,20 +216,31 @@ pub fn reconstruct(
     }
     let ids = Renumbering::in_space_order(&pos);
     let run_pos = ids.points(&pos);
-    let plans = plans(opts, pos.len());
+    let mut plans = plans(opts, pos.len());
     let mut best: Option<(usize, Mesh, ReconReport)> = None;
     let mut first_error = None;
-    // The local spacing depends on the points alone: found once, by the first start that
-    // needs it (the sculpted carcase, or repair), for all.
+    // The local spacing and the sculpted carcase depend on the points alone: found once, by
+    // the first start that needs them, for all.
     let sampling = OnceLock::new();
-    let build_one =
-        |plan, progress: &dyn Progress| build((&run_pos, &ids), &sampling, opts, plan, progress);
+    let carved = OnceLock::new();
+    // Draws of the sculpted start differ only in the order of the points its carcase leaves
+    // inside: where it leaves none, one draw stands for all.
+    if plans.len() > 1 && plans.iter().all(|p| p.order == Order::Sculpt) {
+        let c: &Option<Carved> = carved.get_or_init(|| Carved::new(&run_pos, &sampling));
+        if c.as_ref().is_some_and(|c| c.inside.is_empty()) {
+            plans.truncate(1);
+        }
+    }
+    let build_one = |plan, progress: &dyn Progress| {
+        build((&run_pos, &ids), (&sampling, &carved), opts, plan, progress)
+    };
     // Only the best mesh so far is kept, so memory holds at most three starts' meshes.
     run_all(&plans, progress, build_one, |i, result, seconds| {
         let mut start = StartReport {
             order: plans[i].order,
             insertion_depth: plans[i].insertion_depth,
             ranking: plans[i].ranking,
+            seed: plans[i].seed,
             energy: f64::NAN,
             seconds,
             error: None,
@@ -232,10 +248,15 @@ pub fn reconstruct(
         match result {
             Ok((mesh, r)) => {
                 start.energy = r.energy_after;
-                if best
-                    .as_ref()
-                    .is_none_or(|b| r.energy_after < b.2.energy_after)
-                {
+                let keep = best.as_ref().is_none_or(|(_, kept, k)| {
+                    let tree = &sampling.get_or_init(|| Sampling::over(&run_pos)).tree;
+                    let (this, that) = (
+                        Fit::of(&mesh, r.energy_after),
+                        Fit::of(kept, k.energy_after),
+                    );
+                    this.replaces(&that, &run_pos, tree)
+                });
+                if keep {
                     best = Some((i, mesh, r));
                 }
             }
@@ -285,11 +306,15 @@ pub fn reconstruct(
 /// The merged points by run id, and the run ids of the merged points (for `--order input`).
 type Points<'a> = (&'a [Point], &'a Renumbering);
 
+/// What the starts of one run share, each found by the first start that needs it: the local
+/// spacing, and the sculpted carcase (`None` where the points span no tetrahedron).
+type Shared<'a> = (&'a OnceLock<Sampling>, &'a OnceLock<Option<Carved>>);
+
 /// One start: tetrahedron → carcase → completion (the insertion batches optimised as deep as
 /// `plan` says) → final optimisation → repair, on the run's points; the mesh has run ids.
 fn build(
     points: Points,
-    sampling: &OnceLock<Sampling>,
+    (sampling, carved): Shared,
     opts: &ReconOptions,
     plan: StartPlan,
     progress: &dyn Progress,
@@ -307,13 +332,13 @@ fn build(
     let (pos, ids) = points;
     let (order, coarse) = stage(&mut report, "reorder", || {
         let r = if levels {
-            let l = coarse_levels(pos, opts.seed);
+            let l = coarse_levels(pos, plan.seed);
             (l.concat(), l)
         } else if plan.order == Order::Input {
             let n = pos.len() as u32;
             ((0..n).map(|m| ids.run_id(m)).collect(), Vec::new())
         } else {
-            (insertion_order(pos, plan.order, opts.seed), Vec::new())
+            (insertion_order(pos, plan.order, plan.seed), Vec::new())
         };
         Ok((r, 0, 0))
     })?;
@@ -325,10 +350,18 @@ fn build(
     let (mut mesh, mut oracle, waiting, carcase_points) = if plan.order == Order::Sculpt {
         progress.stage("carcase", pos.len() as u64);
         let (mesh, inside) = stage(&mut report, "carcase", || {
-            let (mesh, inside) = sculpted_carcase(pos, sampling)?;
-            let placed = (pos.len() - inside.len()) as u64;
-            Ok(((mesh, inside), 1, placed))
+            let c = carved.get_or_init(|| Carved::new(pos, sampling));
+            let c = c.as_ref().ok_or(ReconError::Coplanar(pos.len()))?;
+            let placed = (pos.len() - c.inside.len()) as u64;
+            Ok(((c.mesh.clone(), c.inside.clone()), 1, placed))
         })?;
+        // The carving's own time, whichever start carved.
+        if let (Some(s), Some(c)) = (
+            report.stages.last_mut(),
+            carved.get().and_then(Option::as_ref),
+        ) {
+            s.seconds = c.seconds;
+        }
         let oracle = ContactOracle::new(&mesh, pos)?;
         let placed = pos.len() - inside.len();
         (mesh, oracle, inside, placed)
@@ -420,28 +453,41 @@ fn build(
 }
 
 /// The carcase carved out of the Delaunay tetrahedralisation ([`super::sculpt`]), and the
-/// points it left inside. CGAL tetrahedralises on one thread, so the local spacing the
-/// carving also needs is found beside it, if no other start has found it yet (on 1M
-/// points the two take 10.5 s and 3.7 s one after the other).
-fn sculpted_carcase(
-    pos: &[Point],
-    sampling: &OnceLock<Sampling>,
-) -> Result<(Mesh, Vec<u32>), ReconError> {
-    let (tets, sampling) = rayon::join(
-        || delaunay(pos),
-        || sampling.get_or_init(|| Sampling::over(pos)),
-    );
-    let tets = tets.map_err(|_| ReconError::Coplanar(pos.len()))?;
-    let mut s = sculpt(pos, &tets, sampling);
-    // By lowest corner, so that with the points in space order the faces are too, and the
-    // half-edges and the flip search's memo entries of one neighbourhood share cache lines
-    // (1M points of a sphere: optimisation 38.5 → 25.7 s).
-    s.faces
-        .sort_unstable_by_key(|f| (f.iter().copied().min(), *f));
-    drop(tets);
-    crate::kernel::return_freed_memory();
-    let mesh = Mesh::from_faces(pos.len(), &s.faces).expect("a carved ball's surface is a mesh");
-    Ok((mesh, s.inside))
+/// points it left inside.
+struct Carved {
+    mesh: Mesh,
+    inside: Vec<u32>,
+    /// Wall time of the carving.
+    seconds: f64,
+}
+
+impl Carved {
+    /// CGAL tetrahedralises on one thread, so the local spacing the carving also needs is
+    /// found beside it, if no other start has found it yet (on 1M points the two take 10.5 s
+    /// and 3.7 s one after the other). `None` when the points span no tetrahedron.
+    fn new(pos: &[Point], sampling: &OnceLock<Sampling>) -> Option<Carved> {
+        let t = Instant::now();
+        let (tets, sampling) = rayon::join(
+            || delaunay(pos),
+            || sampling.get_or_init(|| Sampling::over(pos)),
+        );
+        let tets = tets.ok()?;
+        let mut s = sculpt(pos, &tets, sampling);
+        // By lowest corner, so that with the points in space order the faces are too, and
+        // the half-edges and the flip search's memo entries of one neighbourhood share cache
+        // lines (1M points of a sphere: optimisation 38.5 → 25.7 s).
+        s.faces
+            .sort_unstable_by_key(|f| (f.iter().copied().min(), *f));
+        drop(tets);
+        crate::kernel::return_freed_memory();
+        let mesh =
+            Mesh::from_faces(pos.len(), &s.faces).expect("a carved ball's surface is a mesh");
+        Some(Carved {
+            mesh,
+            inside: s.inside,
+            seconds: t.elapsed().as_secs_f64(),
+        })
+    }
 }
 
 /// What optimising an existing mesh did.
@@ -622,7 +668,7 @@ mod tests {
     }
 
     #[test]
-    fn the_start_of_lowest_energy_is_kept_and_the_first_is_the_single_run() {
+    fn the_start_that_fits_best_is_kept_and_the_first_is_the_single_run() {
         let truth = crate::data::blob(3);
         let pts = crate::data::random_on_surface(&truth, 600, 3);
         let all = reconstruct(&pts, &ReconOptions::default(), &Silent).unwrap();
@@ -639,17 +685,40 @@ mod tests {
                 order: s.order,
                 insertion_depth: s.insertion_depth,
                 ranking: s.ranking,
+                seed: s.seed,
             })
             .collect();
         assert_eq!(run, plans(&ReconOptions::default(), pts.len()));
         assert_eq!(run.len(), crate::recon::starts::MAX_STARTS);
-        let lowest = r
-            .starts
-            .iter()
-            .map(|s| s.energy)
-            .fold(f64::INFINITY, f64::min);
-        assert_eq!(r.energy_after, lowest);
-        assert_eq!(r.starts[r.kept_start].energy, lowest);
+        assert_eq!(r.energy_after, r.starts[r.kept_start].energy);
+        // Every start is kept alone with --starts 1 and its plan, so the kept mesh is one
+        // of them, and it replaces none of the others (none fits the points better).
+        let sampling = Sampling::over(&all.mesh.vertices);
+        let kept = Mesh::from_faces(pts.len(), &all.mesh.faces).unwrap();
+        let mut distinct = 0;
+        for (i, s) in r.starts.iter().enumerate() {
+            let opts = ReconOptions {
+                order: s.order,
+                ranking: s.ranking,
+                starts: Starts::Count(1),
+                ..ReconOptions::default()
+            };
+            let alone = reconstruct(&pts, &opts, &Silent).unwrap();
+            assert_eq!(
+                alone.report.energy_after.to_bits(),
+                s.energy.to_bits(),
+                "start {i}"
+            );
+            let m = Mesh::from_faces(pts.len(), &alone.mesh.faces).unwrap();
+            let (this, that) = (Fit::of(&m, s.energy), Fit::of(&kept, r.energy_after));
+            if i != r.kept_start {
+                assert!(
+                    !this.replaces(&that, &all.mesh.vertices, &sampling.tree) || i < r.kept_start
+                );
+            }
+            distinct += usize::from(m.faces() != kept.faces());
+        }
+        assert!(distinct > 0, "the starts should not all make one mesh");
         // The first start is exactly the single run.
         assert_eq!(one.report.starts.len(), 1);
         assert_eq!(one.report.energy_after, r.starts[0].energy);

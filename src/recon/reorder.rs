@@ -31,6 +31,14 @@ pub enum Order {
     Sculpt,
 }
 
+impl Order {
+    /// Whether the seed changes this order (for the sculpted carcase, the order of the points
+    /// it leaves inside).
+    pub fn takes_seed(self) -> bool {
+        matches!(self, Order::Random | Order::Coarse | Order::Sculpt)
+    }
+}
+
 /// The points grouped coarse to fine: group `l` holds one not yet chosen point per occupied
 /// cell of side diagonal / 2^l (the first in a seeded shuffle), the last group the rest.
 /// Inserted group by group, every intermediate mesh approximates the whole surface and each

@@ -18,7 +18,7 @@
 //! A pass is kept only if the faces it made lie closer to the points than the faces it
 //! replaced ([`super::misfit`]: the squared distance to the nearest point, integrated over
 //! their area) and the criterion's energy did not rise (or they are over twice as close:
-//! `FAR_CLOSER`); otherwise the mesh is restored, so repair never loses a point. (Closeness
+//! [`super::misfit::FAR_CLOSER`]); otherwise the mesh is restored, so repair never loses a point. (Closeness
 //! alone is not enough: a folded cap lies on its points too. On a sphere cut by 40 x-planes
 //! re-inserting a cap folded it, doubling the Hausdorff distance and raising the
 //! mean-curvature energy by 19 %.) Until stop 20 a pass had to shorten the long edges
@@ -34,7 +34,7 @@ use crate::mesh::{HalfEdgeId, Mesh, VertexId};
 
 use super::completion::complete;
 use super::long_edges::{is_stray, Long, Sampling, Target};
-use super::misfit::misfit;
+use super::misfit::Fit;
 use super::optimize::{flip_is_legal, FlipSession, OptimizeSettings};
 use super::oracle::ContactOracle;
 use super::reorder::coarse_levels;
@@ -53,13 +53,6 @@ const BRIDGE_ENDS: f64 = 3.0;
 /// vertices: 14.3 ‰ uncapped, 4.0 ‰ at 8,192, 0.96 ‰ at 4,096, 21 ‰ at 2,048; a 100k-point
 /// sphere's repair took 29 s instead of 94 s).
 const MAX_REGION: usize = 4096;
-/// A pass whose faces lie this much closer to the points (their misfit below this fraction of
-/// the replaced faces') is kept even if it raised the energy: the energy is there to refuse
-/// folds, and a fold lies on its points, so it cannot make its region that much closer. On
-/// camel's vertices two hanging pieces regrown front by front came 18× and 47× closer at 17 %
-/// and 11 % more energy, and were refused (131 ‰ from the truth; kept, 32.6 ‰). Of the 52
-/// rows of the dense and the three CGAL suites this changed no other.
-const FAR_CLOSER: f64 = 0.5;
 /// Refused passes after which repair of one kind gives up.
 const MAX_REFUSED: usize = 3;
 /// Repair takes out at most this many times as many points as there are, in all passes:
@@ -417,12 +410,11 @@ impl Context<'_> {
             let kept = match pass(mesh, pos, oracle, &targets, regrow, settings, flips) {
                 Ok(Some(n)) => {
                     let e = settings.criterion.energy(mesh, pos);
-                    let (gone, made) = mesh.replaced_triangles(&saved_mesh);
-                    let (was, now) = (
-                        misfit(pos, &sampling.tree, &gone),
-                        misfit(pos, &sampling.tree, &made),
+                    let better = Fit::of(mesh, e).replaces(
+                        &Fit::of(&saved_mesh, energy),
+                        pos,
+                        &sampling.tree,
                     );
-                    let better = now < was && (e <= energy || now < FAR_CLOSER * was);
                     if better {
                         let now = long.after(&saved_mesh, mesh, pos, sampling, target);
                         (long, energy) = (now, e);

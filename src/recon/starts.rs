@@ -9,7 +9,8 @@
 //! criterion's energy tells the good result from the bad without the true surface (README,
 //! "Four starts"), so the starts are four such ways, the user's own options first. A dense
 //! input leaves the path little to decide, so from [`ONE_START_FROM`] points one start runs
-//! unless the user asks for more.
+//! unless the user asks for more, drawn [`DRAWS`] times: its seed orders the points it
+//! inserts, and on dense scans the draw alone moves the result by large factors.
 
 use std::time::Instant;
 
@@ -32,11 +33,20 @@ pub const MAX_STARTS: usize = 4;
 /// with the sculpted start alone.
 pub const ONE_START_FROM: usize = 20_000;
 
+/// How many draws of the one start run on inputs of [`ONE_START_FROM`] points or more, with
+/// the seeds `seed`, `seed + 1`, …: the draws differ in the order the points the sculpted
+/// carcase leaves inside go in, and with that in where membranes form and which repair
+/// passes succeed. On 50k-point scans one seed gave 151.6 ‰ on camel and another 35.2,
+/// dino 17.0 and 14.8 (README, "Draws"), and the lower energy went with the closer mesh.
+/// Where the seed orders nothing (the carcase left no point inside, or the order takes no
+/// seed) one draw runs, so a sphere's 100k points cost what one start costs.
+pub const DRAWS: usize = 3;
+
 /// How many starts a reconstruction runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Starts {
-    /// All four, or on inputs of [`ONE_START_FROM`] points or more one: the sculpted start,
-    /// or the user's order where it is not the thesis'.
+    /// All four, or on inputs of [`ONE_START_FROM`] points or more [`DRAWS`] draws of one:
+    /// the sculpted start, or the user's order where it is not the thesis'.
     Auto,
     /// The first n plans (1 to [`MAX_STARTS`]).
     Count(usize),
@@ -70,10 +80,14 @@ pub struct StartPlan {
     pub insertion_depth: usize,
     /// How the carcase and the completion rank visible faces of one kind.
     pub ranking: Ranking,
+    /// The seed of the order (random, and coarse to fine for the points a coarse or
+    /// sculpted start inserts).
+    pub seed: u64,
 }
 
 impl StartPlan {
     /// What decides the run: a depth beyond what the optimiser searches is the same run.
+    /// (The plans compared here all have the user's seed.)
     fn effective(&self, opts: &ReconOptions) -> (Order, usize, Ranking) {
         let depth = match opts.optimizer {
             Optimizer::None => 0,
@@ -88,8 +102,8 @@ impl StartPlan {
 /// their ranking, then with the other ranking, then coarse to fine and the sculpted carcase,
 /// both with shallow flips during insertion. A plan that would repeat an earlier run is left
 /// out, so `--order coarse` and `--order sculpt` run three starts. [`Starts::Auto`] on a
-/// large input runs the sculpted plan alone (the user's, if they chose another order than
-/// the thesis').
+/// large input runs [`DRAWS`] draws of the sculpted plan (the user's, if they chose another
+/// order than the thesis'), one where the order takes no seed.
 ///
 /// Chosen by running every candidate start alone on the 37 inputs of the three CGAL suites
 /// and reading off which start the energy would keep in each set (README, "Four starts" and
@@ -110,11 +124,13 @@ pub fn plans(opts: &ReconOptions, n: usize) -> Vec<StartPlan> {
         order: opts.order,
         insertion_depth: user_depth,
         ranking,
+        seed: opts.seed,
     };
     let shallow = |order| StartPlan {
         order,
         insertion_depth: SHALLOW_INSERTION_DEPTH,
         ranking: opts.ranking,
+        seed: opts.seed,
     };
     let all = [
         user(opts.ranking),
@@ -140,7 +156,13 @@ pub fn plans(opts: &ReconOptions, n: usize) -> Vec<StartPlan> {
             } else {
                 plans[0]
             };
-            plans = vec![one];
+            let draws = if one.order.takes_seed() { DRAWS } else { 1 };
+            plans = (0..draws as u64)
+                .map(|i| StartPlan {
+                    seed: opts.seed.wrapping_add(i),
+                    ..one
+                })
+                .collect();
         }
     }
     plans
@@ -186,6 +208,7 @@ mod tests {
             order,
             insertion_depth,
             ranking,
+            seed: 0,
         }
     }
 
@@ -273,21 +296,45 @@ mod tests {
     }
 
     #[test]
-    fn large_inputs_run_one_start_unless_more_are_asked_for() {
-        use Order::{Coarse, Random, Sculpt, Thesis};
+    fn large_inputs_run_draws_of_one_start_unless_starts_are_asked_for() {
+        use Order::{Coarse, Input, Random, Sculpt, Thesis};
         let auto = |order| ReconOptions {
             order,
+            seed: 7,
             ..ReconOptions::default()
         };
         let four = plans(&auto(Thesis), ONE_START_FROM - 1);
-        assert_eq!(four, plans(&opts(4, Thesis, Optimizer::Mefa, 4), 1));
+        assert!(four.iter().all(|p| p.seed == 7));
+        assert_eq!(
+            four,
+            plans(
+                &ReconOptions {
+                    seed: 7,
+                    ..opts(4, Thesis, Optimizer::Mefa, 4)
+                },
+                1
+            )
+        );
         let large = ONE_START_FROM;
-        assert_eq!(plans(&auto(Thesis), large), [four[3]]);
-        assert_eq!(four[3].order, Sculpt);
-        // The user's own order, where they chose one.
-        for order in [Random, Coarse, Sculpt] {
-            assert_eq!(plans(&auto(order), large), plans(&auto(order), 10)[..1]);
+        let draws = plans(&auto(Thesis), large);
+        assert_eq!(draws.len(), DRAWS);
+        for (i, d) in draws.iter().enumerate() {
+            assert_eq!(
+                *d,
+                StartPlan {
+                    seed: 7 + i as u64,
+                    ..four[3]
+                }
+            );
         }
+        assert_eq!(four[3].order, Sculpt);
+        // The user's own order, where they chose one; one draw where it takes no seed.
+        for order in [Random, Coarse, Sculpt] {
+            let got = plans(&auto(order), large);
+            assert_eq!(got.len(), DRAWS);
+            assert_eq!(got[..1], plans(&auto(order), 10)[..1]);
+        }
+        assert_eq!(plans(&auto(Input), large), plans(&auto(Input), 10)[..1]);
         let asked = ReconOptions {
             starts: Starts::Count(4),
             ..auto(Thesis)
