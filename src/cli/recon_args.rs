@@ -42,12 +42,13 @@ pub struct ReconOptArgs {
     /// than the local spacing): the thesis' plain method.
     #[arg(long)]
     pub no_repair: bool,
-    /// Independent reconstructions, run two at a time, the one of lowest energy kept: 1 is
-    /// the thesis' single run; then the other --ranking, then coarse to fine (--order
-    /// coarse) and the sculpted carcase (--order sculpt), both optimised at most 2 flips
-    /// deep while inserting (different paths, often a much better result). Default: 4, or
-    /// on inputs of 20,000 points or more two draws of one start (the sculpted start, or
-    /// the --order chosen) with --seed and the next seed, one where the seed orders nothing.
+    /// Independent reconstructions, run two at a time, the one that fits the points best
+    /// kept (closer to them at no higher energy, or far closer): 1 is the thesis' single
+    /// run; then the other --ranking, then coarse to fine (--order coarse) and the sculpted
+    /// carcase (--order sculpt), both optimised at most 2 flips deep while inserting
+    /// (different paths, often a much better result). Default: 4, or on inputs of 20,000
+    /// points or more three draws of one start (the sculpted start, or the --order chosen)
+    /// with --seed and the next two seeds, one where the seed orders nothing.
     #[arg(long, value_parser = clap::value_parser!(u8).range(1..=4))]
     pub starts: Option<u8>,
 }

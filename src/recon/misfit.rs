@@ -40,14 +40,46 @@ impl<'a> Fit<'a> {
         Fit { mesh, energy }
     }
 
-    /// Whether this triangulation should replace `other`: the faces it has and `other` has
-    /// not lie closer to the points than those they replace, and its energy is not higher,
-    /// unless they lie [`FAR_CLOSER`]. Only the faces that differ are compared, so a small
-    /// change is judged by what it changed, not drowned in the rest of the surface.
-    pub fn replaces(&self, other: &Fit, pos: &[Point], tree: &KdTree) -> bool {
+    /// This triangulation judged against `other` where they differ: only the faces that
+    /// differ are compared, so a small change is judged by what it changed, not drowned in
+    /// the rest of the surface.
+    pub fn against(&self, other: &Fit, pos: &[Point], tree: &KdTree) -> Judgement {
         let (gone, made) = self.mesh.replaced_triangles(other.mesh);
-        let (was, now) = (misfit(pos, tree, &gone), misfit(pos, tree, &made));
-        now < was && (self.energy <= other.energy || now < FAR_CLOSER * was)
+        Judgement {
+            now: misfit(pos, tree, &made),
+            was: misfit(pos, tree, &gone),
+            no_higher: self.energy <= other.energy,
+        }
+    }
+
+    /// Whether this triangulation should replace `other` ([`Judgement::replaces`]).
+    pub fn replaces(&self, other: &Fit, pos: &[Point], tree: &KdTree) -> bool {
+        self.against(other, pos, tree).replaces()
+    }
+}
+
+/// How one triangulation fits the points against another, where they differ.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Judgement {
+    /// Misfit of the faces only the one has.
+    now: f64,
+    /// Misfit of the faces only the other has.
+    was: f64,
+    /// Whether the one's energy is not above the other's.
+    no_higher: bool,
+}
+
+impl Judgement {
+    /// The one's faces lie closer to the points than those they replace, and its energy is
+    /// not higher, unless they lie [`FAR_CLOSER`].
+    pub fn replaces(&self) -> bool {
+        self.now < self.was && (self.no_higher || self.now < FAR_CLOSER * self.was)
+    }
+
+    /// Neither lies [`FAR_CLOSER`] than the other where they differ: no membrane or bridge
+    /// that one has and the other has not, so whatever made them differ decided little.
+    pub fn settled(&self) -> bool {
+        self.now >= FAR_CLOSER * self.was && self.was >= FAR_CLOSER * self.now
     }
 }
 
@@ -148,7 +180,8 @@ mod tests {
     }
 
     #[test]
-    fn a_triangulation_replaces_another_when_closer_at_no_more_energy_or_far_closer() {
+    fn a_triangulation_replaces_another_when_closer_at_no_more_energy_or_far_closer_and_is_settled_with_it_otherwise(
+    ) {
         let (pos, faces) = crate::geometry::criteria::test_support::octahedron();
         let surface = Mesh::from_faces(6, &faces).unwrap();
         // One edge flipped: its two new triangles cut through the solid.
@@ -165,6 +198,9 @@ mod tests {
         let fit = Fit::of;
         assert!(fit(&surface, 2.0).replaces(&fit(&cut, 1.0), &pos, &tree));
         assert!(!fit(&cut, 1.0).replaces(&fit(&surface, 2.0), &pos, &tree));
+        assert!(!fit(&cut, 1.0)
+            .against(&fit(&surface, 2.0), &pos, &tree)
+            .settled());
         assert!(!fit(&surface, 1.0).replaces(&fit(&surface, 2.0), &pos, &tree));
         // Points on both: the replaced faces sampled more finely than the cut's, so the
         // octahedron is closer, but not far closer, and then only at no more energy.
@@ -178,5 +214,12 @@ mod tests {
         assert!(FAR_CLOSER * was < now && now < was, "{now} vs {was}");
         assert!(fit(&surface, 1.0).replaces(&fit(&cut, 1.0), &pos, &tree));
         assert!(!fit(&surface, 1.5).replaces(&fit(&cut, 1.0), &pos, &tree));
+        // Neither far closer: the two are settled, whichever is judged against which.
+        assert!(fit(&surface, 1.5)
+            .against(&fit(&cut, 1.0), &pos, &tree)
+            .settled());
+        assert!(fit(&cut, 1.0)
+            .against(&fit(&surface, 1.5), &pos, &tree)
+            .settled());
     }
 }

@@ -23,7 +23,7 @@ use super::renumber::Renumbering;
 use super::reorder::{coarse_levels, insertion_order, Order};
 use super::repair::{repair, RepairStats};
 use super::sculpt::sculpt;
-use super::starts::{plans, run_all, StartPlan, Starts};
+use super::starts::{are_draws, plans, run_all, StartPlan, Starts};
 use super::tetrahedron::initial_tetrahedron;
 pub use super::visibility::Ranking;
 use super::ReconError;
@@ -60,10 +60,10 @@ pub struct ReconOptions {
     /// Take out and re-insert the points around edges far longer than the local spacing
     /// (not in the thesis; `false` is its plain variant).
     pub repair: bool,
-    /// Independent reconstructions, the one of lowest energy kept: 1 is the thesis' single
-    /// run; up to 4 ([`super::starts::plans`]: the other site ranking, then coarse to fine
-    /// and the sculpted carcase, both with shallow flips during insertion); by default four,
-    /// or one on large inputs.
+    /// Independent reconstructions, the one that fits the points best kept: 1 is the thesis'
+    /// single run; up to 4 ([`super::starts::plans`]: the other site ranking, then coarse to
+    /// fine and the sculpted carcase, both with shallow flips during insertion); by default
+    /// four, or on large inputs [`super::starts::DRAWS`] draws of one.
     pub starts: Starts,
 }
 
@@ -223,19 +223,23 @@ pub fn reconstruct(
     // the first start that needs them, for all.
     let sampling = OnceLock::new();
     let carved = OnceLock::new();
-    // Draws of the sculpted start differ only in the order of the points its carcase leaves
-    // inside: where it leaves none, one draw stands for all.
+    // Sculpted starts (the draws on a large input) differ only in how the points their
+    // carcase leaves inside go in (seed, ranking, depth): where it leaves none, one stands
+    // for all.
     if plans.len() > 1 && plans.iter().all(|p| p.order == Order::Sculpt) {
         let c: &Option<Carved> = carved.get_or_init(|| Carved::new(&run_pos, &sampling));
         if c.as_ref().is_some_and(|c| c.inside.is_empty()) {
             plans.truncate(1);
         }
     }
+    let draws = are_draws(&plans);
     let build_one = |plan, progress: &dyn Progress| {
         build((&run_pos, &ids), (&sampling, &carved), opts, plan, progress)
     };
-    // Only the best mesh so far is kept, so memory holds at most three starts' meshes.
+    // Only the best mesh so far is kept, so memory holds at most three starts' meshes (and
+    // the sculpted carcase they copy).
     run_all(&plans, progress, build_one, |i, result, seconds| {
+        let mut settled = false;
         let mut start = StartReport {
             order: plans[i].order,
             insertion_depth: plans[i].insertion_depth,
@@ -248,15 +252,16 @@ pub fn reconstruct(
         match result {
             Ok((mesh, r)) => {
                 start.energy = r.energy_after;
-                let keep = best.as_ref().is_none_or(|(_, kept, k)| {
+                let judged = best.as_ref().map(|(_, kept, k)| {
                     let tree = &sampling.get_or_init(|| Sampling::over(&run_pos)).tree;
                     let (this, that) = (
                         Fit::of(&mesh, r.energy_after),
                         Fit::of(kept, k.energy_after),
                     );
-                    this.replaces(&that, &run_pos, tree)
+                    this.against(&that, &run_pos, tree)
                 });
-                if keep {
+                settled = judged.is_some_and(|j| j.settled());
+                if judged.is_none_or(|j| j.replaces()) {
                     best = Some((i, mesh, r));
                 }
             }
@@ -276,6 +281,8 @@ pub fn reconstruct(
             }
         }
         report.starts.push(start);
+        // Draws that fit alike where they differ leave the next draw little to decide.
+        !(draws && settled)
     });
     let Some((kept, mesh, kept_report)) = best else {
         return Err(first_error.expect("at least one start ran"));

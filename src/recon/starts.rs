@@ -1,16 +1,19 @@
-//! Several independent reconstructions, the one of lowest energy kept (beyond the thesis).
+//! Several independent reconstructions, the one that fits the points best kept (beyond the
+//! thesis).
 //!
 //! Where a membrane or a bridge forms depends on the insertion path, and choices that change
 //! nothing but the path move single results by large factors in both directions: the order
 //! the points go in (the thesis' sweep away from v*, or coarse to fine), how deep MEFA
 //! searches after each insertion batch, and how a point ranks the visible faces of one kind
 //! (summed distance to the corners, or distance to the face), or whether there is a path at
-//! all (the carcase carved out of the Delaunay tetrahedralisation, `super::sculpt`). The
-//! criterion's energy tells the good result from the bad without the true surface (README,
-//! "Four starts"), so the starts are four such ways, the user's own options first. A dense
-//! input leaves the path little to decide, so from [`ONE_START_FROM`] points one start runs
-//! unless the user asks for more, drawn [`DRAWS`] times: its seed orders the points it
-//! inserts, and on dense scans the draw alone moves the result by large factors.
+//! all (the carcase carved out of the Delaunay tetrahedralisation, `super::sculpt`). How
+//! close the faces lie to the points, with the criterion's energy as a guard against folds
+//! (`super::misfit::Fit`), tells the good result from the bad without the true surface
+//! (README, "Four starts" and "Draws"), so the starts are four such ways, the user's own
+//! options first. A dense input leaves the path less to decide, so from [`ONE_START_FROM`]
+//! points one start runs unless the user asks for more, drawn [`DRAWS`] times: its seed
+//! orders the points it inserts, and on dense scans the draw alone moves the result by
+//! large factors.
 
 use std::time::Instant;
 
@@ -39,7 +42,9 @@ pub const ONE_START_FROM: usize = 20_000;
 /// passes succeed. On 50k-point scans one seed gave 151.6 ‰ on camel and another 35.2,
 /// dino 17.0 and 14.8 (README, "Draws"), and the lower energy went with the closer mesh.
 /// Where the seed orders nothing (the carcase left no point inside, or the order takes no
-/// seed) one draw runs, so a sphere's 100k points cost what one start costs.
+/// seed) one draw runs, so a sphere's 100k points cost what one start costs; where the
+/// first two fit the points alike ([`super::misfit::Judgement::settled`]) the third does
+/// not run.
 pub const DRAWS: usize = 3;
 
 /// How many starts a reconstruction runs.
@@ -168,15 +173,22 @@ pub fn plans(opts: &ReconOptions, n: usize) -> Vec<StartPlan> {
     plans
 }
 
+/// Whether `plans` are draws of one start: the same plan with different seeds.
+pub fn are_draws(plans: &[StartPlan]) -> bool {
+    let unseeded = |p: &StartPlan| StartPlan { seed: 0, ..*p };
+    plans.len() > 1 && plans.iter().all(|p| unseeded(p) == unseeded(&plans[0]))
+}
+
 /// Runs `build` for every plan, two at a time (much of a start is sequential, and two at a
 /// time bound the memory by two starts' working sets), and hands each result with its wall
 /// time and plan index to `done`, in plan order, as soon as its pair has finished. The first
-/// start of each pair reports progress.
+/// start of each pair reports progress. What `done` answers for the last start of a pair
+/// decides whether the next pair runs.
 pub fn run_all<T: Send>(
     plans: &[StartPlan],
     progress: &dyn Progress,
     build: impl Fn(StartPlan, &dyn Progress) -> T + Sync,
-    mut done: impl FnMut(usize, T, f64),
+    mut done: impl FnMut(usize, T, f64) -> bool,
 ) {
     let timed = |plan: StartPlan, progress: &dyn Progress| {
         let t = Instant::now();
@@ -192,9 +204,12 @@ pub fn run_all<T: Send>(
             [a] => (timed(a, progress), None),
             _ => unreachable!("chunks of two"),
         };
-        done(2 * k, first.0, first.1);
+        let mut go_on = done(2 * k, first.0, first.1);
         if let Some((r, seconds)) = second {
-            done(2 * k + 1, r, seconds);
+            go_on = done(2 * k + 1, r, seconds);
+        }
+        if !go_on {
+            return;
         }
     }
 }
@@ -360,10 +375,36 @@ mod tests {
                 built.lock().unwrap().push(p);
                 p
             },
-            |i, p, _| got.push((i, p)),
+            |i, p, _| {
+                got.push((i, p));
+                true
+            },
         );
         let want: Vec<(usize, StartPlan)> = all.iter().copied().enumerate().collect();
         assert_eq!(got, want);
         assert_eq!(built.into_inner().unwrap().len(), 3);
+        assert!(!are_draws(&all));
+    }
+
+    #[test]
+    fn the_answer_for_a_pair_decides_whether_the_next_runs() {
+        let draws = plans(&ReconOptions::default(), ONE_START_FROM);
+        assert!(are_draws(&draws) && draws.len() == 3);
+        assert!(!are_draws(&draws[..1]));
+        for stop_after in [0, 1, 2] {
+            let mut got = Vec::new();
+            run_all(
+                &draws,
+                &Silent,
+                |p, _| p.seed,
+                |i, seed, _| {
+                    got.push(seed);
+                    i != stop_after
+                },
+            );
+            // Only the pair's last answer counts, and a pair that stops hands in both.
+            let want: &[u64] = if stop_after == 1 { &[0, 1] } else { &[0, 1, 2] };
+            assert_eq!(got, want, "stop after {stop_after}");
+        }
     }
 }
