@@ -42,9 +42,9 @@ pub struct ReconOptArgs {
     /// than the local spacing): the thesis' plain method.
     #[arg(long)]
     pub no_repair: bool,
-    /// Independent reconstructions, run two at a time, the one that fits the points best
-    /// kept (closer to them at no higher energy, or far closer): 1 is the thesis' single
-    /// run; then the other --ranking, then coarse to fine (--order coarse) and the sculpted
+    /// Independent reconstructions, run two at a time, the one of lowest energy kept unless
+    /// another lies over twice as close to the points where they differ: 1 is the thesis'
+    /// single run; then the other --ranking, then coarse to fine (--order coarse) and the sculpted
     /// carcase (--order sculpt), both optimised at most 2 flips deep while inserting
     /// (different paths, often a much better result). Default: 4, or on inputs of 20,000
     /// points or more three draws of one start (the sculpted start, or the --order chosen)

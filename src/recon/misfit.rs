@@ -48,7 +48,7 @@ impl<'a> Fit<'a> {
         Judgement {
             now: misfit(pos, tree, &made),
             was: misfit(pos, tree, &gone),
-            no_higher: self.energy <= other.energy,
+            energies: (self.energy, other.energy),
         }
     }
 
@@ -65,15 +65,35 @@ pub(super) struct Judgement {
     now: f64,
     /// Misfit of the faces only the other has.
     was: f64,
-    /// Whether the one's energy is not above the other's.
-    no_higher: bool,
+    /// The one's energy and the other's.
+    energies: (f64, f64),
 }
 
 impl Judgement {
-    /// The one's faces lie closer to the points than those they replace, and its energy is
-    /// not higher, unless they lie [`FAR_CLOSER`].
+    /// Whether a repair pass is kept: its faces lie closer to the points than those they
+    /// replace, and its energy is not higher, unless they lie [`FAR_CLOSER`].
     pub fn replaces(&self) -> bool {
-        self.now < self.was && (self.no_higher || self.now < FAR_CLOSER * self.was)
+        let no_higher = self.energies.0 <= self.energies.1;
+        self.now < self.was && (no_higher || self.now < FAR_CLOSER * self.was)
+    }
+
+    /// Whether the one of two starts is kept over the other: the one whose faces lie
+    /// [`FAR_CLOSER`] to the points where they differ, if either is (a membrane or a bridge
+    /// the other has not), else the lower energy. The energy picked the starts (README,
+    /// "Four starts"), but on dense scans a draw with a bridge the other has not can have
+    /// the lower energy: triceratops' 50k points, 614.7 against 623.0 at 82.2 ‰ against
+    /// 28.2, its faces 4.5× farther from the points. Closeness alone is no better a judge
+    /// on sparse inputs, where every face lies far from the points: it kept a thesis start
+    /// over the sculpted one of lower energy on fandisk's and dino's vertices (6.01 and
+    /// 14.42 ‰ against 0.62 and 7.90).
+    pub fn prevails(&self) -> bool {
+        if self.now < FAR_CLOSER * self.was {
+            true
+        } else if self.was < FAR_CLOSER * self.now {
+            false
+        } else {
+            self.energies.0 < self.energies.1
+        }
     }
 
     /// Neither lies [`FAR_CLOSER`] than the other where they differ: no membrane or bridge
@@ -179,9 +199,13 @@ mod tests {
         out
     }
 
+    /// `a` (a mesh and its energy) judged against `b`.
+    fn judge(a: (&Mesh, f64), b: (&Mesh, f64), pos: &[Point], tree: &KdTree) -> Judgement {
+        Fit::of(a.0, a.1).against(&Fit::of(b.0, b.1), pos, tree)
+    }
+
     #[test]
-    fn a_triangulation_replaces_another_when_closer_at_no_more_energy_or_far_closer_and_is_settled_with_it_otherwise(
-    ) {
+    fn triangulations_are_judged_by_how_close_they_lie_to_the_points_where_they_differ() {
         let (pos, faces) = crate::geometry::criteria::test_support::octahedron();
         let surface = Mesh::from_faces(6, &faces).unwrap();
         // One edge flipped: its two new triangles cut through the solid.
@@ -202,6 +226,10 @@ mod tests {
             .against(&fit(&surface, 2.0), &pos, &tree)
             .settled());
         assert!(!fit(&surface, 1.0).replaces(&fit(&surface, 2.0), &pos, &tree));
+        // Among starts too the far closer one prevails at a higher energy, and the other
+        // does not at a lower one.
+        assert!(judge((&surface, 2.0), (&cut, 1.0), &pos, &tree).prevails());
+        assert!(!judge((&cut, 1.0), (&surface, 2.0), &pos, &tree).prevails());
         // Points on both: the replaced faces sampled more finely than the cut's, so the
         // octahedron is closer, but not far closer, and then only at no more energy.
         let mut both: Vec<Point> = gone
@@ -214,6 +242,11 @@ mod tests {
         assert!(FAR_CLOSER * was < now && now < was, "{now} vs {was}");
         assert!(fit(&surface, 1.0).replaces(&fit(&cut, 1.0), &pos, &tree));
         assert!(!fit(&surface, 1.5).replaces(&fit(&cut, 1.0), &pos, &tree));
+        // Among starts the far closer one prevails whatever the energies, and where neither
+        // is far closer the lower energy does.
+        assert!(!judge((&surface, 1.5), (&cut, 1.0), &pos, &tree).prevails());
+        assert!(judge((&cut, 1.0), (&surface, 1.5), &pos, &tree).prevails());
+        assert!(!judge((&cut, 1.0), (&surface, 1.0), &pos, &tree).prevails());
         // Neither far closer: the two are settled, whichever is judged against which.
         assert!(fit(&surface, 1.5)
             .against(&fit(&cut, 1.0), &pos, &tree)

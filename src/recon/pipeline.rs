@@ -60,8 +60,8 @@ pub struct ReconOptions {
     /// Take out and re-insert the points around edges far longer than the local spacing
     /// (not in the thesis; `false` is its plain variant).
     pub repair: bool,
-    /// Independent reconstructions, the one that fits the points best kept: 1 is the thesis'
-    /// single run; up to 4 ([`super::starts::plans`]: the other site ranking, then coarse to
+    /// Independent reconstructions, the one of lowest energy kept unless another lies far
+    /// closer to the points: 1 is the thesis' single run; up to 4 ([`super::starts::plans`]: the other site ranking, then coarse to
     /// fine and the sculpted carcase, both with shallow flips during insertion); by default
     /// four, or on large inputs [`super::starts::DRAWS`] draws of one.
     pub starts: Starts,
@@ -180,9 +180,10 @@ fn stage<T>(
 
 /// Reconstructs a closed genus-0 embedded mesh through all distinct `points`.
 ///
-/// It builds once per start plan ([`super::starts`]) and keeps the one that fits the points
-/// best ([`Fit::replaces`]: closer to them at no higher energy, or far closer). A start
-/// that fails while another succeeds is reported, not fatal.
+/// It builds once per start plan ([`super::starts`]) and keeps the one of lowest energy,
+/// unless another lies far closer to the points where they differ
+/// ([`super::misfit::Judgement::prevails`]). A start that fails while another succeeds is
+/// reported, not fatal.
 pub fn reconstruct(
     points: &[Point],
     opts: &ReconOptions,
@@ -261,7 +262,7 @@ pub fn reconstruct(
                     this.against(&that, &run_pos, tree)
                 });
                 settled = judged.is_some_and(|j| j.settled());
-                if judged.is_none_or(|j| j.replaces()) {
+                if judged.is_none_or(|j| j.prevails()) {
                     best = Some((i, mesh, r));
                 }
             }
@@ -675,7 +676,7 @@ mod tests {
     }
 
     #[test]
-    fn the_start_that_fits_best_is_kept_and_the_first_is_the_single_run() {
+    fn the_start_that_prevails_is_kept_and_the_first_is_the_single_run() {
         let truth = crate::data::blob(3);
         let pts = crate::data::random_on_surface(&truth, 600, 3);
         let all = reconstruct(&pts, &ReconOptions::default(), &Silent).unwrap();
@@ -699,7 +700,7 @@ mod tests {
         assert_eq!(run.len(), crate::recon::starts::MAX_STARTS);
         assert_eq!(r.energy_after, r.starts[r.kept_start].energy);
         // Every start is kept alone with --starts 1 and its plan, so the kept mesh is one
-        // of them, and it replaces none of the others (none fits the points better).
+        // of them, and none after it prevails over it.
         let sampling = Sampling::over(&all.mesh.vertices);
         let kept = Mesh::from_faces(pts.len(), &all.mesh.faces).unwrap();
         let mut distinct = 0;
@@ -720,7 +721,10 @@ mod tests {
             let (this, that) = (Fit::of(&m, s.energy), Fit::of(&kept, r.energy_after));
             if i != r.kept_start {
                 assert!(
-                    !this.replaces(&that, &all.mesh.vertices, &sampling.tree) || i < r.kept_start
+                    !this
+                        .against(&that, &all.mesh.vertices, &sampling.tree)
+                        .prevails()
+                        || i < r.kept_start
                 );
             }
             distinct += usize::from(m.faces() != kept.faces());

@@ -1,16 +1,16 @@
-//! Several independent reconstructions, the one that fits the points best kept (beyond the
-//! thesis).
+//! Several independent reconstructions, the one of lowest energy kept unless another lies
+//! far closer to the points (beyond the thesis).
 //!
 //! Where a membrane or a bridge forms depends on the insertion path, and choices that change
 //! nothing but the path move single results by large factors in both directions: the order
 //! the points go in (the thesis' sweep away from v*, or coarse to fine), how deep MEFA
 //! searches after each insertion batch, and how a point ranks the visible faces of one kind
 //! (summed distance to the corners, or distance to the face), or whether there is a path at
-//! all (the carcase carved out of the Delaunay tetrahedralisation, `super::sculpt`). How
-//! close the faces lie to the points, with the criterion's energy as a guard against folds
-//! (`super::misfit::Fit`), tells the good result from the bad without the true surface
-//! (README, "Four starts" and "Draws"), so the starts are four such ways, the user's own
-//! options first. A dense input leaves the path less to decide, so from [`ONE_START_FROM`]
+//! all (the carcase carved out of the Delaunay tetrahedralisation, `super::sculpt`). The
+//! criterion's energy, overruled where one result lies far closer to the points than the
+//! other (`super::misfit::Judgement::prevails`), tells the good result from the bad without
+//! the true surface (README, "Four starts" and "Draws"), so the starts are four such ways,
+//! the user's own options first. A dense input leaves the path less to decide, so from [`ONE_START_FROM`]
 //! points one start runs unless the user asks for more, drawn [`DRAWS`] times: its seed
 //! orders the points it inserts, and on dense scans the draw alone moves the result by
 //! large factors.
