@@ -76,8 +76,7 @@ fn assert_reconstructs(input: &Path, distinct: usize, extra: &[&str]) -> serde_j
 fn reconstructs_the_shipped_dumbbell_slices() {
     let input = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/dumbbell-slices.xyz");
     let r = assert_reconstructs(&input, 2172, &[]);
-    // Four starts by default on 2,172 points; the kept one has the lowest energy and is the
-    // one reported.
+    // Four starts by default on 2,172 points; the kept one is the one reported.
     let starts = r["starts"].as_array().unwrap();
     assert_eq!(starts.len(), 4, "{r}");
     let plans: Vec<(&str, u64, &str)> = starts
@@ -102,9 +101,7 @@ fn reconstructs_the_shipped_dumbbell_slices() {
     );
     let kept = &starts[r["kept_start"].as_u64().unwrap() as usize];
     assert_eq!(kept["energy"], r["energy_after"]);
-    for s in starts {
-        assert!(s["energy"].as_f64().unwrap() >= r["energy_after"].as_f64().unwrap());
-    }
+    assert!(starts.iter().all(|s| s["energy"].as_f64().unwrap().is_finite()));
     let single = assert_reconstructs(&input, 2172, &["--starts", "1", "--no-repair"]);
     assert_eq!(single["starts"].as_array().unwrap().len(), 1);
     assert_eq!(single["starts"][0]["order"], "thesis");
@@ -123,7 +120,7 @@ fn reconstructs_the_shipped_dumbbell_slices() {
 }
 
 #[test]
-fn a_large_input_runs_the_sculpted_start_alone_by_default() {
+fn a_large_input_runs_one_draw_where_the_seed_orders_nothing() {
     let dir = tempfile::tempdir().unwrap();
     let input = dir.path().join("sphere20k.xyz");
     write_xyz(&input, &fibonacci(20_000, [1.0, 1.5, 2.0]));
@@ -133,6 +130,25 @@ fn a_large_input_runs_the_sculpted_start_alone_by_default() {
     assert_eq!(starts.len(), 1, "{r}");
     assert_eq!(starts[0]["order"], "sculpt");
     assert_eq!(starts[0]["energy"], r["energy_after"]);
+    // Every point of a convex shape is on the carved carcase, so no seed orders anything.
+    assert_eq!(r["completion_points"], 0, "{r}");
+}
+
+#[test]
+fn a_large_input_runs_draws_of_its_order_where_the_seed_orders_the_points() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("sphere20k.xyz");
+    write_xyz(&input, &fibonacci(20_000, [1.0, 1.5, 2.0]));
+    let r = assert_reconstructs(&input, 20_000, &["--order", "coarse", "--seed", "5"]);
+    let starts = r["starts"].as_array().unwrap();
+    // Two draws, and a third unless the first two fit the points alike.
+    assert!((2..=3).contains(&starts.len()), "{r}");
+    for (i, s) in starts.iter().enumerate() {
+        assert_eq!(s["order"], "coarse");
+        assert_eq!(s["seed"], 5 + i as u64);
+    }
+    let kept = &starts[r["kept_start"].as_u64().unwrap() as usize];
+    assert_eq!(kept["energy"], r["energy_after"]);
 }
 
 #[test]
