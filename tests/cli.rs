@@ -101,7 +101,9 @@ fn reconstructs_the_shipped_dumbbell_slices() {
     );
     let kept = &starts[r["kept_start"].as_u64().unwrap() as usize];
     assert_eq!(kept["energy"], r["energy_after"]);
-    assert!(starts.iter().all(|s| s["energy"].as_f64().unwrap().is_finite()));
+    assert!(starts
+        .iter()
+        .all(|s| s["energy"].as_f64().unwrap().is_finite()));
     let single = assert_reconstructs(&input, 2172, &["--starts", "1", "--no-repair"]);
     assert_eq!(single["starts"].as_array().unwrap().len(), 1);
     assert_eq!(single["starts"][0]["order"], "thesis");

@@ -10,10 +10,10 @@
 //! criterion's energy, overruled where one result lies far closer to the points than the
 //! other (`super::misfit::Judgement::prevails`), tells the good result from the bad without
 //! the true surface (README, "Four starts" and "Draws"), so the starts are four such ways,
-//! the user's own options first. A dense input leaves the path less to decide, so from [`ONE_START_FROM`]
-//! points one start runs unless the user asks for more, drawn [`DRAWS`] times: its seed
-//! orders the points it inserts, and on dense scans the draw alone moves the result by
-//! large factors.
+//! the user's own options first. A dense input leaves the path less to decide, so from
+//! [`ONE_START_FROM`] points one start runs unless the user asks for more, drawn up to
+//! [`DRAWS`] times: its seed orders the points it inserts, and on dense scans the draw
+//! alone moves the result by large factors.
 
 use std::time::Instant;
 
@@ -39,8 +39,9 @@ pub const ONE_START_FROM: usize = 20_000;
 /// How many draws of the one start run on inputs of [`ONE_START_FROM`] points or more, with
 /// the seeds `seed`, `seed + 1`, …: the draws differ in the order the points the sculpted
 /// carcase leaves inside go in, and with that in where membranes form and which repair
-/// passes succeed. On 50k-point scans one seed gave 151.6 ‰ on camel and another 35.2,
-/// dino 17.0 and 14.8 (README, "Draws"), and the lower energy went with the closer mesh.
+/// passes succeed. Seeds 0, 1, 2 on the dense suite's 50k-point scans (README, "Draws"):
+/// camel 151.6, 35.2 and 29.5 ‰, camel's slices 74.3, 151.9 and 28.6, dino 17.0, 14.8 and
+/// 3.69; three draws put 11 of its 15 inputs within AFSR's distance (one: 9).
 /// Where the seed orders nothing (the carcase left no point inside, or the order takes no
 /// seed) one draw runs, so a sphere's 100k points cost what one start costs; where the
 /// first two fit the points alike ([`super::misfit::Judgement::settled`]) the third does
