@@ -11,7 +11,8 @@
 //! the passes: on a slice stack most of them span the gaps between slices and are the
 //! rule, not a defect (*The repair stage* in the README).
 //!
-//! The same judgement decides which of several starts is kept ([`Fit::replaces`]).
+//! The same measure, with the energy, decides which of several starts is kept
+//! ([`Judgement::prevails`]), and whether the draws of one start go on ([`Judgement::settled`]).
 
 use rayon::prelude::*;
 
@@ -130,7 +131,6 @@ pub(super) fn misfit(pos: &[Point], tree: &KdTree, triangles: &[[VertexId; 3]]) 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mesh::Mesh;
 
     /// A square grid of `k`×`k` points, `step` apart, in the plane z = `z(x)`.
     fn grid(k: usize, step: f64, z: impl Fn(f64) -> f64) -> Vec<Point> {
