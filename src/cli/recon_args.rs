@@ -44,11 +44,12 @@ pub struct ReconOptArgs {
     pub no_repair: bool,
     /// Independent reconstructions, run two at a time, the one of lowest energy kept unless
     /// another lies over twice as close to the points where they differ: 1 is the thesis'
-    /// single run; then the other --ranking, then coarse to fine (--order coarse) and the sculpted
-    /// carcase (--order sculpt), both optimised at most 2 flips deep while inserting
-    /// (different paths, often a much better result). Default: 4, or on inputs of 20,000
-    /// points or more three draws of one start (the sculpted start, or the --order chosen)
-    /// with --seed and the next two seeds, one where the seed orders nothing.
+    /// single run; then the other --ranking, then coarse to fine (--order coarse) and the
+    /// sculpted carcase (--order sculpt), both optimised at most 2 flips deep while
+    /// inserting (different paths, often a much better result). Default: 4, or on inputs
+    /// of 20,000 points or more up to three draws of one start (the sculpted start, or the
+    /// --order chosen) with --seed and the next two seeds: one where the seed orders
+    /// nothing, two where the first two fit the points alike.
     #[arg(long, value_parser = clap::value_parser!(u8).range(1..=4))]
     pub starts: Option<u8>,
 }

@@ -191,10 +191,9 @@ pub fn run(args: &ReconstructArgs) -> Result<()> {
         }
         if r.starts.len() == 1 && opts.starts == Starts::Auto {
             println!(
-                "starts              1 ({} order): inputs of {ONE_START_FROM} points or more run {DRAWS} draws of one start (seeds {}, {}, …), or one where the seed orders nothing; --starts 4 runs four",
+                "starts              1 ({} order, seed {}): inputs of {ONE_START_FROM} points or more run up to {DRAWS} draws of one start, one where, as here, the seed orders nothing; --starts 4 runs four",
                 format!("{:?}", r.starts[0].order).to_lowercase(),
-                opts.seed,
-                opts.seed.wrapping_add(1)
+                r.starts[0].seed
             );
         }
         if r.starts.len() > 1 {
