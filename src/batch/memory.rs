@@ -12,9 +12,12 @@
 //!   (measured with starts running two at a time, as they do: reconstruction peaks at about
 //!   1.8–2.9 KiB per point over a ~15 MiB process on 2k–100k point scans, 1.9 KiB at 1M, plus
 //!   about 20 MiB of flip-search memos per input, within `BASE_BYTES`; with four starts 1k
-//!   points peak at 37 MiB, the 2,172-point dumb-bell at 40 MiB, 100k points at 276 MiB); the point count comes from the header where the format has one
-//!   (PLY `element vertex`, OFF counts, binary STL triangle count), otherwise from the file
-//!   size and the share of point lines in its first 64 KiB, summed over a stack's slices.
+//!   points peak at 37 MiB, the 2,172-point dumb-bell at 40 MiB, 100k points at 276 MiB;
+//!   since stop 22 two draws side by side on 36k–83k-point scans peak at 3.1–4.5 KiB per
+//!   point, the 1M sphere, one draw, at 0.9 KiB); the point count comes from the header
+//!   where the format has one (PLY `element vertex`, OFF counts, binary STL triangle
+//!   count), otherwise from the file size and the share of point lines in its first 64 KiB,
+//!   summed over a stack's slices.
 //!   Estimates never fail: an unreadable input (which will fail anyway) costs `BASE_BYTES`;
 //! - peak measurement uses the process high-water mark (`VmHWM`, reset through
 //!   `/proc/self/clear_refs`), so it is exact only for an input that ran alone.
@@ -28,7 +31,7 @@ use crate::io::Format;
 /// Fixed memory reserved for any input (bytes).
 pub const BASE_BYTES: u64 = 48 << 20;
 /// Memory reserved per estimated input point (bytes).
-pub const BYTES_PER_POINT: u64 = 3072;
+pub const BYTES_PER_POINT: u64 = 4608;
 /// Share of the system memory used when no budget is given.
 pub const DEFAULT_SHARE: f64 = 0.6;
 /// Bytes sampled from a text file to estimate its point count.
