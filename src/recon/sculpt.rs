@@ -285,53 +285,64 @@ impl<'a> Carver<'a> {
     /// the longest edge of the facets it takes off the surface, if the removal keeps the
     /// solid a ball and uncovers only shorter edges.
     fn set_rank(&self, set: &[u32]) -> Option<f64> {
+        let boundary = self.boundary(set);
+        let len = |a, b| self.len(a, b);
+        let r = flap::lengths(&boundary, len);
+        if r.new >= r.old {
+            return None;
+        }
         let mut vertices: Vec<u32> = set
             .iter()
             .flat_map(|&c| self.tets.cells[c as usize])
             .collect();
         vertices.sort_unstable();
         vertices.dedup();
-        let r = flap::removal(
-            &self.boundary(set),
+        flap::removal(
+            &boundary,
             &vertices,
             |v| self.at_vertex[v as usize] > 0,
             |e| self.at_edge.contains_key(&e),
-            |a, b| self.len(a, b),
+            len,
         )?;
-        (r.new < r.old).then_some(r.old)
+        Some(r.old)
     }
 
     /// The smallest facet-connected set of up to [`FLAP`] solid cells with `c` among them
     /// that may go together, the highest ranked of its size.
     fn flap(&self, c: u32) -> Option<Vec<u32>> {
-        let mut layer = vec![vec![c]];
-        let mut seen: FxHashSet<Vec<u32>> = FxHashSet::default();
-        for _ in 1..FLAP {
+        // Sets as sorted arrays padded with `UNUSED` (above every id): a search tries about
+        // a hundred, and vectors cost two allocations each.
+        const UNUSED: u32 = u32::MAX;
+        let mut layer = vec![[UNUSED; FLAP]];
+        layer[0][0] = c;
+        let mut seen: FxHashSet<[u32; FLAP]> = FxHashSet::default();
+        for size in 2..=FLAP {
             let mut next = Vec::new();
-            let mut best: Option<(f64, Vec<u32>)> = None;
+            let mut best: Option<(f64, [u32; FLAP])> = None;
             for set in &layer {
-                for &m in set {
+                let live = &set[..size - 1];
+                for &m in live {
                     for &n in &self.tets.neighbors[m as usize] {
-                        if n == OUTSIDE || !self.solid[n as usize] || set.contains(&n) {
+                        if n == OUTSIDE || !self.solid[n as usize] || live.contains(&n) {
                             continue;
                         }
-                        let mut grown = set.clone();
-                        grown.push(n);
+                        let mut grown = *set;
+                        grown[size - 1] = n;
                         grown.sort_unstable();
-                        if !seen.insert(grown.clone()) {
+                        if !seen.insert(grown) {
                             continue;
                         }
-                        if let Some(rank) = self.set_rank(&grown) {
-                            if best.as_ref().is_none_or(|b| rank > b.0) {
-                                best = Some((rank, grown.clone()));
+                        if let Some(rank) = self.set_rank(&grown[..size]) {
+                            if best.is_none_or(|b| rank > b.0) {
+                                best = Some((rank, grown));
                             }
                         }
                         next.push(grown);
                     }
                 }
             }
-            if best.is_some() {
-                return best.map(|b| b.1);
+            if let Some((_, set)) = best {
+                return Some(set[..size].to_vec());
             }
             layer = next;
         }

@@ -162,14 +162,28 @@ pub(super) fn removal(
     if uses.iter().any(|(&e, u)| u.open == 0 && exposed_edge(e)) {
         return None;
     }
-    let longest = |open: bool| {
-        uses.iter()
-            .filter(|(_, u)| (u.open > 0) == open)
-            .map(|(e, _)| len(e.0, e.1))
-            .fold(0.0, f64::max)
+    Some(lengths(facets, len))
+}
+
+/// What [`removal`] reports of a set whose boundary is `facets`, without its topology: the
+/// longest edge of the open facets, and the longest of the edges no open facet has. Cheap
+/// (a few dozen edges), so a caller that wants only removals that shorten the surface asks
+/// this first: on 20 slices of a bunny (31k points) the mending searched 170k sets of
+/// cells, and the topology was most of its 39 s.
+pub(super) fn lengths(facets: &[([u32; 3], bool)], len: impl Fn(u32, u32) -> f64) -> Removal {
+    let edges = |open: bool| {
+        facets
+            .iter()
+            .filter(move |f| f.1 == open)
+            .flat_map(|&(f, _)| (0..3).map(move |k| edge_key(f[k], f[(k + 1) % 3])))
     };
-    Some(Removal {
-        old: longest(true),
-        new: longest(false),
-    })
+    let mut open: Vec<Edge> = edges(true).collect();
+    open.sort_unstable();
+    open.dedup();
+    let longest =
+        |es: &mut dyn Iterator<Item = Edge>| es.map(|e| len(e.0, e.1)).fold(0.0, f64::max);
+    Removal {
+        old: longest(&mut open.iter().copied()),
+        new: longest(&mut edges(false).filter(|e| open.binary_search(e).is_err())),
+    }
 }
