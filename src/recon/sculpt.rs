@@ -297,14 +297,13 @@ impl<'a> Carver<'a> {
             .collect();
         vertices.sort_unstable();
         vertices.dedup();
-        flap::removal(
+        flap::may_remove(
             &boundary,
             &vertices,
             |v| self.at_vertex[v as usize] > 0,
             |e| self.at_edge.contains_key(&e),
-            len,
-        )?;
-        Some(r.old)
+        )
+        .then_some(r.old)
     }
 
     /// The smallest facet-connected set of up to [`FLAP`] solid cells with `c` among them
@@ -501,14 +500,12 @@ mod tests {
                 [i, j] => !carver.at_edge.contains_key(&edge_key(cell[i], cell[j])),
                 _ => false,
             };
-            let general = flap::removal(
+            let general = flap::may_remove(
                 &carver.boundary(&[c as u32]),
                 &cell,
                 |v| carver.at_vertex[v as usize] > 0,
                 |e| carver.at_edge.contains_key(&e),
-                |a, b| carver.len(a, b),
-            )
-            .is_some();
+            );
             assert_eq!(general, rule, "cell {c} with {} surface facets", open.len());
             allowed += usize::from(rule);
             checked += usize::from(!open.is_empty());

@@ -14,7 +14,7 @@ pub(super) fn edge_key(a: u32, b: u32) -> Edge {
     (a.min(b), a.max(b))
 }
 
-/// What a set's removal would do to the surface.
+/// What a set's removal would do to the surface's edge lengths.
 pub(super) struct Removal {
     /// The longest edge of the facets that leave the surface.
     pub(super) old: f64,
@@ -101,21 +101,21 @@ fn connected(facets: &[[u32; 3]]) -> bool {
     n == facets.len()
 }
 
-/// The removal of a set of cells whose boundary is `facets` (each marked open when it is
-/// on the solid's surface now), if the carving may make it: the set is a ball (its
-/// boundary one sphere through all of the set's `vertices`), its open facets one disk with
-/// every vertex on the disk's rim (an inner vertex would leave the surface), and the set
-/// meets the surface nowhere else (`exposed_vertex`/`exposed_edge` say what is on it now).
-pub(super) fn removal(
+/// Whether the carving may remove a set of cells whose boundary is `facets` (each marked
+/// open when it is on the solid's surface now): the set is a ball (its boundary one sphere
+/// through all of the set's `vertices`), its open facets one disk with every vertex on the
+/// disk's rim (an inner vertex would leave the surface), and the set meets the surface
+/// nowhere else (`exposed_vertex`/`exposed_edge` say what is on it now). What the removal
+/// would do to the edge lengths is [`lengths`].
+pub(super) fn may_remove(
     facets: &[([u32; 3], bool)],
     vertices: &[u32],
     exposed_vertex: impl Fn(u32) -> bool,
     exposed_edge: impl Fn(Edge) -> bool,
-    len: impl Fn(u32, u32) -> f64,
-) -> Option<Removal> {
+) -> bool {
     let open: Vec<[u32; 3]> = facets.iter().filter(|f| f.1).map(|f| f.0).collect();
     if open.is_empty() {
-        return None;
+        return false;
     }
     let mut uses: FxHashMap<Edge, EdgeUse> = FxHashMap::default();
     let mut links: FxHashMap<u32, Links> = FxHashMap::default();
@@ -137,17 +137,17 @@ pub(super) fn removal(
         || links.len() + facets.len() != uses.len() + 2
         || vertices.iter().any(|v| !links.contains_key(v))
     {
-        return None;
+        return false;
     }
     let all: Vec<[u32; 3]> = facets.iter().map(|f| f.0).collect();
     if !links.values().all(|l| one_fan(&l.all, true)) || !connected(&all) {
-        return None;
+        return false;
     }
     // The open facets: one disk, all its vertices on its rim; nothing else exposed.
     let open_vertices = links.values().filter(|l| !l.open.is_empty()).count();
     let open_edges = uses.values().filter(|u| u.open > 0).count();
     if open_vertices + open.len() != open_edges + 1 || !connected(&open) {
-        return None;
+        return false;
     }
     for (&v, l) in &links {
         let fine = if l.open.is_empty() {
@@ -156,20 +156,17 @@ pub(super) fn removal(
             one_fan(&l.open, false)
         };
         if !fine {
-            return None;
+            return false;
         }
     }
-    if uses.iter().any(|(&e, u)| u.open == 0 && exposed_edge(e)) {
-        return None;
-    }
-    Some(lengths(facets, len))
+    !uses.iter().any(|(&e, u)| u.open == 0 && exposed_edge(e))
 }
 
-/// What [`removal`] reports of a set whose boundary is `facets`, without its topology: the
-/// longest edge of the open facets, and the longest of the edges no open facet has. Cheap
-/// (a few dozen edges), so a caller that wants only removals that shorten the surface asks
-/// this first: on 20 slices of a bunny (31k points) the mending searched 170k sets of
-/// cells, and the topology was most of its 39 s.
+/// What removing a set whose boundary is `facets` does to the surface's edges: the longest
+/// edge of the open facets, and the longest of the edges no open facet has. Cheap (a few
+/// dozen edges), so a caller that wants only removals that shorten the surface asks this
+/// before [`may_remove`]: on 20 slices of a bunny (31k points) the mending searched sets of
+/// cells for 170k cells, and the topology was most of its 39 s.
 pub(super) fn lengths(facets: &[([u32; 3], bool)], len: impl Fn(u32, u32) -> f64) -> Removal {
     let edges = |open: bool| {
         facets
