@@ -15,8 +15,9 @@
 //! Almost every MEFA search finds nothing (on a 100k sphere, 3,300 sequences from 1.9 M
 //! searches of 50-odd trial flips each), so the search is made cheap rather than rare: it
 //! reads normals and edge terms through a memo ([`DeltaMemo`]) and skips a last flip whose
-//! criterion bound ([`FlipCriterion::flip_gain_bound`]) shows it cannot beat the best so far.
-//! Both leave the result exactly as the plain search's (a test checks this).
+//! criterion bound ([`FlipCriterion::flip_gain_bound`]) shows it cannot beat the best so far,
+//! or whose delta's cheap lower bound ([`FlipCriterion::flip_delta_at_least`], no arctangent)
+//! shows it. All leave the result exactly as the plain search's (a test checks this).
 
 use rayon::prelude::*;
 
@@ -463,6 +464,14 @@ impl Search<'_> {
         // defined, and no use, even when the flip is not possible.
         if !last && !mesh.can_flip(h) {
             return;
+        }
+        // Rounding is monotone, so a sum that reaches the best with the lower bound reaches
+        // it with the delta too: the bound needs no margin of its own.
+        if last {
+            let at_least = criterion.flip_delta_at_least(mesh, pos, h, self.memo);
+            if at_least.is_some_and(|d| total + d >= self.best.0) {
+                return;
+            }
         }
         let key = (mesh.origin(h), mesh.target(h));
         let total = total + criterion.flip_delta_memo(mesh, pos, h, self.memo);

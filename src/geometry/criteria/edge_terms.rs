@@ -91,14 +91,19 @@ pub(super) fn stored_after_flip(mesh: &Mesh, h: HalfEdgeId, corners: [u32; 3]) -
 }
 
 /// The change of Σ `term` when the edge of `h` is flipped: the edge itself and the four edges
-/// of its quadrilateral change, nothing else.
-fn flip_delta_from(
+/// of its quadrilateral change, nothing else. The terms the flip would make are `made`'s
+/// (the term itself, or a lower bound of it), the current ones `term`'s; returns the new
+/// faces' normals and the made terms too.
+fn evaluate_flip(
     mesh: &Mesh,
     pos: &[Point],
     h: HalfEdgeId,
-    term: EdgeTerm,
+    (term, made_term): (
+        EdgeTerm,
+        impl Fn(&Point, &Point, &Vector3<f64>, &Vector3<f64>) -> f64,
+    ),
     now: &mut impl Current,
-) -> f64 {
+) -> (f64, [Vector3<f64>; 2], [f64; 5]) {
     let t = mesh.twin(h);
     let ([c, d, b], [_, _, a]) = mesh.flip_result(h);
     let p = |v: u32| pos[v as usize];
@@ -111,15 +116,27 @@ fn flip_delta_from(
         (mesh.next(t), n_dca),
         (mesh.prev(t), n_cdb),
     ];
-    let mut made = [term(&p(c), &p(d), &n_cdb, &n_dca), 0.0, 0.0, 0.0, 0.0];
+    let mut made = [made_term(&p(c), &p(d), &n_cdb, &n_dca), 0.0, 0.0, 0.0, 0.0];
     let mut delta = made[0] - now.term(mesh, pos, h, term);
     for (i, (e, new)) in quad.into_iter().enumerate() {
         let (u, v) = (p(mesh.origin(e)), p(mesh.target(e)));
         let other = now.normal(mesh, pos, mesh.face_of(mesh.twin(e)));
-        made[i + 1] = term(&u, &v, &new, &other);
+        made[i + 1] = made_term(&u, &v, &new, &other);
         delta += made[i + 1] - now.term(mesh, pos, e, term);
     }
-    now.would_make(mesh, h, [n_cdb, n_dca], made);
+    (delta, [n_cdb, n_dca], made)
+}
+
+/// The change of Σ `term` when the edge of `h` is flipped.
+fn flip_delta_from(
+    mesh: &Mesh,
+    pos: &[Point],
+    h: HalfEdgeId,
+    term: EdgeTerm,
+    now: &mut impl Current,
+) -> f64 {
+    let (delta, normals, made) = evaluate_flip(mesh, pos, h, (term, term), now);
+    now.would_make(mesh, h, normals, made);
     delta
 }
 
@@ -135,6 +152,8 @@ pub trait EdgeSum: Sync + Send {
     const NAME: &'static str;
     /// The energy of one edge `a b` with the normals of its two faces; never negative.
     fn term(a: &Point, b: &Point, n1: &Vector3<f64>, n2: &Vector3<f64>) -> f64;
+    /// A lower bound of `term` that is cheaper to compute.
+    fn term_at_least(a: &Point, b: &Point, n1: &Vector3<f64>, n2: &Vector3<f64>) -> f64;
 }
 
 impl<T: EdgeSum> FlipCriterion for T {
@@ -155,6 +174,22 @@ impl<T: EdgeSum> FlipCriterion for T {
         memo: &mut DeltaMemo,
     ) -> f64 {
         flip_delta_from(mesh, pos, h, T::term, memo)
+    }
+    /// The made terms at their lower bounds, the current ones as they are, less an
+    /// allowance far above the rounding of either sum (ten terms, a few ulps each). The
+    /// memo is not told what the flip would make, since these are not the values.
+    fn flip_delta_at_least(
+        &self,
+        mesh: &Mesh,
+        pos: &[Point],
+        h: HalfEdgeId,
+        memo: &mut DeltaMemo,
+    ) -> Option<f64> {
+        let (delta, _, made) = evaluate_flip(mesh, pos, h, (T::term, T::term_at_least), memo);
+        let made: f64 = made.iter().sum();
+        // Σ current = Σ made − delta.
+        let scale = made + (made - delta).abs();
+        Some(delta - 1e-12 * scale)
     }
     /// A flip only changes the terms of its five edges, and no term is negative, so it
     /// cannot lower the energy by more than their sum.

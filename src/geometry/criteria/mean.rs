@@ -1,8 +1,8 @@
 //! The mean criterion (thesis §7.2–7.3): Σ_e |β_e|·‖e‖, β_e the angle between the normals of
 //! the two faces at e. The thesis' default and the best at recovering smooth surfaces.
 
-use super::angle_between;
 use super::edge_terms::EdgeSum;
+use super::{angle_between, sine_between};
 use crate::geometry::Point;
 use nalgebra::Vector3;
 
@@ -13,6 +13,9 @@ impl EdgeSum for MeanCurvature {
     const NAME: &'static str = "mean";
     fn term(a: &Point, b: &Point, n1: &Vector3<f64>, n2: &Vector3<f64>) -> f64 {
         angle_between(n1, n2) * (b - a).norm()
+    }
+    fn term_at_least(a: &Point, b: &Point, n1: &Vector3<f64>, n2: &Vector3<f64>) -> f64 {
+        sine_between(n1, n2) * (b - a).norm()
     }
 }
 
@@ -26,6 +29,12 @@ mod tests {
     #[test]
     fn local_delta_equals_global_change() {
         delta_matches_energy(&MeanCurvature);
+    }
+
+    #[test]
+    fn the_cheap_bound_of_a_delta_is_below_it_and_close_on_smooth_meshes() {
+        let gap = super::super::test_support::delta_at_least_is_a_bound(&MeanCurvature);
+        assert!(gap < 0.02, "{gap}");
     }
 
     #[test]

@@ -53,6 +53,19 @@ pub trait FlipCriterion: Sync + Send {
         let _ = (mesh, pos, h, memo);
         None
     }
+    /// A value never above what [`flip_delta_memo`](Self::flip_delta_memo) returns (its
+    /// rounding included), cheaper to compute, where the criterion has one: the flip search
+    /// then refuses most last flips without computing their deltas.
+    fn flip_delta_at_least(
+        &self,
+        mesh: &Mesh,
+        pos: &[Point],
+        h: HalfEdgeId,
+        memo: &mut DeltaMemo,
+    ) -> Option<f64> {
+        let _ = (mesh, pos, h, memo);
+        None
+    }
     /// [`flip_gain_bound`](Self::flip_gain_bound) of each edge of the quadrilateral as it
     /// will be once `h` is flipped, in the order `[next(h), prev(h), next(twin), prev(twin)]`
     /// of the flipped mesh, with the same bits; `None` where the criterion has no bound.
@@ -137,6 +150,19 @@ pub fn angle_between(u: &nalgebra::Vector3<f64>, v: &nalgebra::Vector3<f64>) -> 
     u.cross(v).norm().atan2(u.dot(v))
 }
 
+/// The sine of [`angle_between`], never above the angle itself, and without its arctangent
+/// (an eighth of a large optimisation's time).
+pub fn sine_between(u: &nalgebra::Vector3<f64>, v: &nalgebra::Vector3<f64>) -> f64 {
+    let (y, x) = (u.cross(v).norm(), u.dot(v));
+    // Where the squares overflow or vanish the bound is 0, still a bound.
+    let r = (x * x + y * y).sqrt();
+    if r > 0.0 {
+        y / r
+    } else {
+        0.0
+    }
+}
+
 #[cfg(test)]
 pub(crate) mod test_support {
     use super::*;
@@ -188,6 +214,63 @@ pub(crate) mod test_support {
             mesh.split_face(f, (6 + i) as u32).unwrap();
         }
         (mesh, pos)
+    }
+
+    /// Checks that `flip_delta_at_least` is never above `flip_delta_memo`, on the bumpy
+    /// mesh (large angles) and on a fine one round a sphere (small angles, where the bound
+    /// must be close, or the search gains nothing from it, except where a flip folds its
+    /// quadrilateral); returns the median gap on the fine one relative to the terms the flip
+    /// changes, before and after.
+    pub fn delta_at_least_is_a_bound(c: &dyn FlipCriterion) -> f64 {
+        let (mut mesh, mut pos) = bumpy_mesh();
+        let mut memo = DeltaMemo::new();
+        let check = |mesh: &Mesh, pos: &[Point], memo: &mut DeltaMemo| {
+            let mut gaps = Vec::new();
+            for h in mesh.edges().filter(|&h| mesh.can_flip(h)) {
+                let exact = c.flip_delta_memo(mesh, pos, h, memo);
+                let at_least = c.flip_delta_at_least(mesh, pos, h, memo).expect("a bound");
+                assert!(at_least <= exact, "edge {h}: {at_least} > {exact}");
+                // The terms before and after: Σ after = delta + Σ before.
+                let before = c.flip_gain_bound(mesh, pos, h, memo).expect("a bound");
+                gaps.push((exact - at_least) / (exact + 2.0 * before));
+            }
+            gaps.sort_by(f64::total_cmp);
+            gaps[gaps.len() / 2]
+        };
+        for _ in 0..3 {
+            check(&mesh, &pos, &mut memo);
+            for h in (0..mesh.n_halfedges() as u32).step_by(5) {
+                let _ = mesh.flip(h);
+            }
+        }
+        // Every face of the octahedron cut into 8 × 8 and pushed out to the unit sphere: its
+        // grid points are integer combinations of the corners, so they are found again exactly.
+        let (corners, faces) = octahedron();
+        let n = 8i64;
+        let mut index = std::collections::HashMap::new();
+        let mut tris = Vec::new();
+        pos.clear();
+        for face in faces {
+            let [a, b, c] = face.map(|v| corners[v as usize].coords.map(|x| x as i64));
+            let mut id = |i: i64, j: i64| {
+                let key = a * (n - i - j) + b * i + c * j;
+                *index.entry(key).or_insert_with(|| {
+                    pos.push(Point::from(key.map(|x| x as f64).normalize()));
+                    pos.len() as u32 - 1
+                })
+            };
+            for i in 0..n {
+                for j in 0..n - i {
+                    tris.push([id(i, j), id(i + 1, j), id(i, j + 1)]);
+                    if i + j + 1 < n {
+                        tris.push([id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]);
+                    }
+                }
+            }
+        }
+        let mesh = Mesh::from_faces(pos.len(), &tris).unwrap();
+        let mut memo = DeltaMemo::new();
+        check(&mesh, &pos, &mut memo)
     }
 
     /// Checks `flip_delta` against recomputing the whole energy, for every flippable edge.
