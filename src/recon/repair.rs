@@ -311,18 +311,18 @@ impl Context<'_> {
     /// The vertices near the long edges without a blocked endpoint (within half an edge's
     /// length of its middle, and for a bridge also within `BRIDGE_ENDS` local spacings of
     /// its ends; for a hanging piece, the whole piece), longest first, at most about
-    /// `budget`.
+    /// `budget` of them and near at most `edges` edges; and how many edges they are near.
     fn region(
         &self,
         mesh: &Mesh,
         long: &Long,
         blocked: &[bool],
-        budget: usize,
+        (budget, edges): (usize, usize),
         target: Target,
-    ) -> Vec<VertexId> {
+    ) -> (Vec<VertexId>, usize) {
         let (pos, sampling) = (self.pos, self.sampling);
         let mut seen = vec![false; pos.len()];
-        let mut out = Vec::new();
+        let (mut out, mut near_edges) = (Vec::new(), 0);
         // For hanging pieces: the pieces taken so far.
         let mut taken = Vec::new();
         for &(_, h) in &long.edges {
@@ -366,16 +366,18 @@ impl Context<'_> {
                     .filter(|&w| is_stray(mesh, sampling, w))
                     .collect(),
             };
+            let had = out.len();
             for w in near {
                 if !std::mem::replace(&mut seen[w as usize], true) {
                     out.push(w);
                 }
             }
-            if out.len() >= budget {
+            near_edges += usize::from(out.len() > had);
+            if out.len() >= budget || near_edges >= edges {
                 break;
             }
         }
-        out
+        (out, near_edges)
     }
 
     /// Passes over the long edges of `target`'s kind until none is left unblocked, `MAX_REFUSED`
@@ -393,11 +395,17 @@ impl Context<'_> {
         let before = long.edges.len() as u64;
         let budget = (pos.len() / 4).clamp(64, MAX_REGION);
         let mut energy = settings.criterion.energy(mesh, pos);
-        // Vertices of regions whose pass was refused: left alone from then on.
+        // Vertices of refused regions: left alone from then on (a refused region of several
+        // long edges is not blocked, see `alone`).
         let mut blocked = vec![false; pos.len()];
         let (mut work, mut refused) = (0, 0);
+        // After a refused pass over the regions of several long edges, the longest edge's
+        // region alone: one region made worse can outweigh others mended in the same pass,
+        // and blocking them all left them as they were.
+        let mut alone = false;
         while work < MAX_WORK * pos.len() && refused < MAX_REFUSED {
-            let targets = self.region(mesh, &long, &blocked, budget, target);
+            let edges = if alone { 1 } else { usize::MAX };
+            let (targets, near_edges) = self.region(mesh, &long, &blocked, (budget, edges), target);
             if targets.is_empty() {
                 break;
             }
@@ -426,12 +434,15 @@ impl Context<'_> {
                 Ok(None) | Err(ReconError::Unplaced { .. }) => false,
                 Err(e) => return Err(e),
             };
+            alone = !kept && near_edges > 1;
             if !kept {
                 refused += 1;
                 let edited = std::mem::replace(mesh, saved_mesh);
                 flips.stats = saved_stats;
-                for v in targets {
-                    blocked[v as usize] = true;
+                if !alone {
+                    for v in targets {
+                        blocked[v as usize] = true;
+                    }
                 }
                 // The oracle saw the refused pass's edits, not the restored mesh.
                 oracle.switch(&edited, mesh, pos)?;
@@ -504,7 +515,7 @@ mod tests {
         assert_eq!(long.edges.len(), 24);
         let ctx = mean_mefa(&pos, &sampling);
         let none = vec![false; pos.len()];
-        let mut region = ctx.region(&mesh, &long, &none, 64, Target::Hanging);
+        let (mut region, _) = ctx.region(&mesh, &long, &none, (64, usize::MAX), Target::Hanging);
         region.sort_unstable();
         let bottom: Vec<u32> = (0..12).chain([24]).collect();
         let top: Vec<u32> = (12..24).chain([25]).collect();
@@ -512,7 +523,8 @@ mod tests {
         assert!(region == bottom || region == top, "{region:?}");
         // A cap larger than a pass is left alone.
         assert!(ctx
-            .region(&mesh, &long, &none, 12, Target::Hanging)
+            .region(&mesh, &long, &none, (12, usize::MAX), Target::Hanging)
+            .0
             .is_empty());
         // Three rings: the band edges are no bridges, so nothing hangs.
         let (mesh, pos) = tube(3);
@@ -546,6 +558,26 @@ mod tests {
         // comes last.
         let far: Vec<u32> = (0..30).collect();
         assert_eq!(super::fronts(&sampling, &far), vec![far.clone()]);
+    }
+
+    #[test]
+    fn a_region_can_be_held_to_the_longest_edge_alone() {
+        // The plain method's blob has membranes in several places.
+        let (mesh, pos) = super::super::long_edges::tests::plain_blob(1500);
+        let sampling = Sampling::over(&pos);
+        let long = Long::find(&mesh, &pos, &sampling, Target::Membrane);
+        let ctx = mean_mefa(&pos, &sampling);
+        let none = vec![false; pos.len()];
+        let whole = (pos.len(), usize::MAX);
+        let (all, edges) = ctx.region(&mesh, &long, &none, whole, Target::Membrane);
+        let (one, just) = ctx.region(&mesh, &long, &none, (pos.len(), 1), Target::Membrane);
+        assert_eq!(just, 1);
+        assert!(edges > 1, "{edges}");
+        // The longest edge's region comes first in the whole one, and is less.
+        assert!(one.len() < all.len());
+        assert_eq!(one[..], all[..one.len()]);
+        let h = long.edges[0].1;
+        assert!(one.contains(&mesh.origin(h)) && one.contains(&mesh.target(h)));
     }
 
     #[test]
@@ -584,7 +616,11 @@ mod tests {
         // The pass takes out the stray point alone.
         let ctx = mean_mefa(&pos, &sampling);
         let none = vec![false; pos.len()];
-        assert_eq!(ctx.region(&mesh, &long, &none, 64, Target::Stray), [p]);
+        assert_eq!(
+            ctx.region(&mesh, &long, &none, (64, usize::MAX), Target::Stray)
+                .0,
+            [p]
+        );
     }
 
     /// Largest and mean distance from the face centroids of `mesh` to `truth`.
