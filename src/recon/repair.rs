@@ -396,12 +396,15 @@ impl Context<'_> {
         let budget = (pos.len() / 4).clamp(64, MAX_REGION);
         let mut energy = settings.criterion.energy(mesh, pos);
         // Vertices of refused regions: left alone from then on (a refused region of several
-        // long edges is not blocked, see `alone`).
+        // membranes is not blocked, see `alone`).
         let mut blocked = vec![false; pos.len()];
         let (mut work, mut refused) = (0, 0);
-        // After a refused pass over the regions of several long edges, the longest edge's
+        // After a refused pass over the regions of several membranes, the longest one's
         // region alone: one region made worse can outweigh others mended in the same pass,
-        // and blocking them all left them as they were.
+        // and blocking them all left them as they were (triceratops' 50k points: 28.2 →
+        // 8.07 ‰). Not for the other kinds: on those two inputs it gained nothing there,
+        // and on a 100k sphere, whose few bridges are gaps of the sampling that every pass
+        // leaves as they are, it doubled repair's time.
         let mut alone = false;
         while work < MAX_WORK * pos.len() && refused < MAX_REFUSED {
             let edges = if alone { 1 } else { usize::MAX };
@@ -434,7 +437,7 @@ impl Context<'_> {
                 Ok(None) | Err(ReconError::Unplaced { .. }) => false,
                 Err(e) => return Err(e),
             };
-            alone = !kept && near_edges > 1;
+            alone = !kept && near_edges > 1 && target == Target::Membrane;
             if !kept {
                 refused += 1;
                 let edited = std::mem::replace(mesh, saved_mesh);
