@@ -402,9 +402,9 @@ impl Context<'_> {
         // After a refused pass over the regions of several membranes, the longest one's
         // region alone: one region made worse can outweigh others mended in the same pass,
         // and blocking them all left them as they were (triceratops' 50k points: 28.2 →
-        // 8.07 ‰). Not for the other kinds: on those two inputs it gained nothing there,
-        // and on a 100k sphere, whose few bridges are gaps of the sampling that every pass
-        // leaves as they are, it doubled repair's time.
+        // 8.07 ‰, dino's 14.8 → 5.16). Not for the other kinds: for bridges alone it left
+        // those two as they were, and on a 100k sphere, whose few bridges are gaps of the
+        // sampling that every pass leaves as they are, it doubled repair's time.
         let mut alone = false;
         while work < MAX_WORK * pos.len() && refused < MAX_REFUSED {
             let edges = if alone { 1 } else { usize::MAX };
