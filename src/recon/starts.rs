@@ -41,7 +41,7 @@ pub const ONE_START_FROM: usize = 20_000;
 /// carcase leaves inside go in, and with that in where membranes form and which repair
 /// passes succeed. Seeds 0, 1, 2 on the dense suite's 50k-point scans (README, "Draws"):
 /// camel 151.6, 35.2 and 29.5 ‰, camel's slices 74.3, 151.9 and 28.6, dino 17.0, 14.8 and
-/// 3.69; three draws put 11 of its 15 inputs within AFSR's distance (one: 9).
+/// 3.69; at stop 22 three draws put 11 of its 15 inputs within AFSR's distance (one: 9).
 /// Where the seed orders nothing (the carcase left no point inside, or the order takes no
 /// seed) one draw runs, so a sphere's 100k points cost what one start costs; where the
 /// first two fit the points alike ([`super::misfit::Judgement::settled`]) the third does
