@@ -112,7 +112,8 @@ pub(super) enum Target {
     /// stayed: on a triceratops cut by 40 z-planes one point at a foot was the apex of three
     /// triangles 1.9 units long (7 local spacings) down to the other foot, which made the
     /// whole Hausdorff distance (44 ‰). Its pass takes out that point alone and puts it
-    /// back, now beside its neighbours (29 ‰).
+    /// back, now beside its neighbours (29 ‰); if it cannot come out alone, its mesh
+    /// neighbours come out first.
     Stray,
     /// Bridges that separate the mesh, and the piece hanging on them ([`super::pieces`]):
     /// its pass takes the piece out whole and grows it back front by front from where it

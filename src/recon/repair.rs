@@ -10,10 +10,11 @@
 //! two, the smaller piece *hangs* on it ([`super::pieces`]). *Stray points*: a point joined
 //! to none of its nearest points, by long edges to a face far away. Emptying the region
 //! undoes them: every vertex near a long edge (within half its length of its middle; about
-//! a bridge's ends too; a hanging piece whole; a stray point alone) is flipped down to
-//! degree 3 and removed (each step exact-checked like any flip), then the removed points go
-//! back into the faces nearest them (coarse to fine; a hanging piece front by front from
-//! where it meets the rest), and the region is optimised again.
+//! a bridge's ends too; a hanging piece whole; a stray point alone, or after its mesh
+//! neighbours when it cannot come out alone) is flipped down to degree 3 and removed (each
+//! step exact-checked like any flip), then the removed points go back into the faces
+//! nearest them (coarse to fine; a hanging piece front by front from where it meets the
+//! rest), and the region is optimised again.
 //!
 //! A pass is kept only if the faces it made lie closer to the points than the faces it
 //! replaced ([`super::misfit`]: the squared distance to the nearest point, integrated over
@@ -131,13 +132,14 @@ fn take_out(mesh: &mut Mesh, pos: &[Point], oracle: &mut ContactOracle, v: Verte
 }
 
 /// One pass: take out the region's points, put them back in the groups `regrow` makes of
-/// them. `Ok(None)` when nothing could be taken out; `Err(Unplaced)` when some point found
-/// no place again (the caller restores).
+/// them. With `rings`, the mesh neighbours of the points that cannot come out go first, once.
+/// `Ok(None)` when nothing could be taken out; `Err(Unplaced)` when some point found no place
+/// again (the caller restores).
 fn pass(
     mesh: &mut Mesh,
     pos: &[Point],
     oracle: &mut ContactOracle,
-    targets: &[VertexId],
+    (targets, mut rings): (&[VertexId], bool),
     regrow: impl FnOnce(&[VertexId]) -> Vec<Vec<u32>>,
     settings: OptimizeSettings,
     flips: &mut FlipSession,
@@ -155,8 +157,19 @@ fn pass(
                 true
             }
         });
-        if removed.len() == before || left.is_empty() {
+        if left.is_empty() || removed.len() == before && !std::mem::take(&mut rings) {
             break;
+        }
+        if removed.len() == before {
+            // Removed points are in no link: only the points left can repeat.
+            let mut ring: Vec<VertexId> = left.iter().flat_map(|&v| mesh.link(v)).collect();
+            ring.sort_unstable();
+            ring.dedup();
+            ring.retain(|w| !left.contains(w));
+            if ring.is_empty() {
+                break;
+            }
+            left.extend(ring);
         }
     }
     if removed.is_empty() {
@@ -360,7 +373,8 @@ impl Context<'_> {
                     })
                     .filter(|vs| vs.len() <= budget)
                     .unwrap_or_default(),
-                // A stray point alone: its neighbours are where it belongs.
+                // A stray point alone: its nearest points are where it belongs (if it
+                // cannot come out alone, its mesh neighbours come out first: `pass`).
                 Target::Stray => [u, v]
                     .into_iter()
                     .filter(|&w| is_stray(mesh, sampling, w))
@@ -418,7 +432,22 @@ impl Context<'_> {
                 Target::Hanging => fronts(sampling, removed),
                 _ => coarse_to_fine(pos, removed),
             };
-            let kept = match pass(mesh, pos, oracle, &targets, regrow, settings, flips) {
+            // A stray point's spokes to the far face it hangs from can block one another's
+            // flips, so that it cannot come out alone; its neighbours, that face's ring, go
+            // first then (bull's vertices: a point joined by seven edges of 6–7 local
+            // spacings to a sparse region's ring, 52 ‰ from the truth after a change
+            // elsewhere that moved the passes' path; with the ring out first it came out).
+            // The other kinds take out whole regions already.
+            let rings = target == Target::Stray;
+            let kept = match pass(
+                mesh,
+                pos,
+                oracle,
+                (&targets, rings),
+                regrow,
+                settings,
+                flips,
+            ) {
                 Ok(Some(n)) => {
                     let e = settings.criterion.energy(mesh, pos);
                     let better = Fit::of(mesh, e).replaces(
@@ -493,6 +522,63 @@ mod tests {
             }
         }
         assert!(removed >= pos.len() / 2, "only {removed} vertices came out");
+    }
+
+    #[test]
+    fn a_point_that_cannot_come_out_alone_comes_out_after_its_ring() {
+        let (base, pos) = super::super::long_edges::tests::plain_blob(1500);
+        let sampling = Sampling::over(&pos);
+        let settings = mean_mefa(&pos, &sampling).settings;
+        let stuck: Vec<u32> = (0..pos.len() as u32)
+            .step_by(3)
+            .filter(|&v| {
+                let mut mesh = base.clone();
+                let mut oracle = ContactOracle::new(&mesh, &pos).unwrap();
+                !take_out(&mut mesh, &pos, &mut oracle, v)
+            })
+            .collect();
+        assert!(!stuck.is_empty());
+        let mut freed = 0;
+        for &v in &stuck {
+            let try_pass = |rings: bool| {
+                let mut mesh = base.clone();
+                let mut oracle = ContactOracle::new(&mesh, &pos).unwrap();
+                let out = std::cell::RefCell::new(Vec::new());
+                let regrow = |removed: &[VertexId]| {
+                    out.replace(removed.to_vec());
+                    coarse_to_fine(&pos, removed)
+                };
+                let mut flips = FlipSession::default();
+                let n = pass(
+                    &mut mesh,
+                    &pos,
+                    &mut oracle,
+                    (&[v], rings),
+                    regrow,
+                    settings,
+                    &mut flips,
+                );
+                let n = n.unwrap();
+                // Whatever came out went back: every point is a vertex again, embedded.
+                mesh.check().unwrap();
+                assert!((0..pos.len() as u32).all(|w| !mesh.is_isolated(w)));
+                assert!(MeshIndex::build(&pos, &mesh.faces())
+                    .unwrap()
+                    .self_intersections()
+                    .is_empty());
+                (n, out.into_inner())
+            };
+            assert_eq!(try_pass(false), (None, vec![]));
+            let (n, out) = try_pass(true);
+            if out.contains(&v) {
+                freed += 1;
+                // Only it and its neighbours came out.
+                let ring: Vec<u32> = base.link(v).collect();
+                assert!(out.iter().all(|w| *w == v || ring.contains(w)), "{out:?}");
+                assert_eq!(n, Some(out.len() as u64));
+            }
+        }
+        assert!(freed > 0, "none of {} stuck points came out", stuck.len());
     }
 
     /// A repair context under mean curvature and MEFA-4, the defaults.
@@ -616,14 +702,27 @@ mod tests {
             .collect();
         ends.sort_unstable();
         assert_eq!(ends, [[r0, p], [r1, p], [bottom, p]]);
-        // The pass takes out the stray point alone.
+        // The pass takes out the stray point alone, and puts it back beside its nearest.
         let ctx = mean_mefa(&pos, &sampling);
         let none = vec![false; pos.len()];
-        assert_eq!(
-            ctx.region(&mesh, &long, &none, (64, usize::MAX), Target::Stray)
-                .0,
-            [p]
+        let (region, _) = ctx.region(&mesh, &long, &none, (64, usize::MAX), Target::Stray);
+        assert_eq!(region, [p]);
+        let mut mesh = mesh;
+        let mut oracle = ContactOracle::new(&mesh, &pos).unwrap();
+        let regrow = |removed: &[VertexId]| coarse_to_fine(&pos, removed);
+        let mut flips = FlipSession::default();
+        let out = pass(
+            &mut mesh,
+            &pos,
+            &mut oracle,
+            (&region, true),
+            regrow,
+            ctx.settings,
+            &mut flips,
         );
+        assert_eq!(out.unwrap(), Some(1));
+        mesh.check().unwrap();
+        assert!(!is_stray(&mesh, &sampling, p));
     }
 
     /// Largest and mean distance from the face centroids of `mesh` to `truth`.
