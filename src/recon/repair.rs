@@ -157,15 +157,21 @@ fn pass(
                 true
             }
         });
-        if left.is_empty() || removed.len() == before && !std::mem::take(&mut rings) {
+        if left.is_empty() {
             break;
         }
         if removed.len() == before {
-            // Removed points are in no link: only the points left can repeat.
+            if !std::mem::take(&mut rings) {
+                break;
+            }
+            // Removed points are in no link: only the points left can repeat. A stray
+            // pass can leave thousands, so they are looked up sorted.
             let mut ring: Vec<VertexId> = left.iter().flat_map(|&v| mesh.link(v)).collect();
             ring.sort_unstable();
             ring.dedup();
-            ring.retain(|w| !left.contains(w));
+            let mut stuck = left.clone();
+            stuck.sort_unstable();
+            ring.retain(|w| stuck.binary_search(w).is_err());
             if ring.is_empty() {
                 break;
             }
