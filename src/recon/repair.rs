@@ -548,23 +548,7 @@ mod tests {
         for &v in &stuck {
             let try_pass = |rings: bool| {
                 let mut mesh = base.clone();
-                let mut oracle = ContactOracle::new(&mesh, &pos).unwrap();
-                let out = std::cell::RefCell::new(Vec::new());
-                let regrow = |removed: &[VertexId]| {
-                    out.replace(removed.to_vec());
-                    coarse_to_fine(&pos, removed)
-                };
-                let mut flips = FlipSession::default();
-                let n = pass(
-                    &mut mesh,
-                    &pos,
-                    &mut oracle,
-                    (&[v], rings),
-                    regrow,
-                    settings,
-                    &mut flips,
-                );
-                let n = n.unwrap();
+                let (n, out) = coarse_to_fine_pass(&mut mesh, &pos, (&[v], rings), settings);
                 // Whatever came out went back: every point is a vertex again, embedded.
                 mesh.check().unwrap();
                 assert!((0..pos.len() as u32).all(|w| !mesh.is_isolated(w)));
@@ -572,7 +556,7 @@ mod tests {
                     .unwrap()
                     .self_intersections()
                     .is_empty());
-                (n, out.into_inner())
+                (n, out)
             };
             assert_eq!(try_pass(false), (None, vec![]));
             let (n, out) = try_pass(true);
@@ -585,6 +569,25 @@ mod tests {
             }
         }
         assert!(freed > 0, "none of {} stuck points came out", stuck.len());
+    }
+
+    /// A pass over `region` on `mesh` with a fresh oracle, regrown coarse to fine: what it
+    /// returned, and the points it took out.
+    fn coarse_to_fine_pass(
+        mesh: &mut Mesh,
+        pos: &[Point],
+        region: (&[VertexId], bool),
+        settings: OptimizeSettings,
+    ) -> (Option<u64>, Vec<VertexId>) {
+        let mut oracle = ContactOracle::new(mesh, pos).unwrap();
+        let out = std::cell::RefCell::new(Vec::new());
+        let regrow = |removed: &[VertexId]| {
+            out.replace(removed.to_vec());
+            coarse_to_fine(pos, removed)
+        };
+        let mut flips = FlipSession::default();
+        let n = pass(mesh, pos, &mut oracle, region, regrow, settings, &mut flips).unwrap();
+        (n, out.into_inner())
     }
 
     /// A repair context under mean curvature and MEFA-4, the defaults.
@@ -714,19 +717,8 @@ mod tests {
         let (region, _) = ctx.region(&mesh, &long, &none, (64, usize::MAX), Target::Stray);
         assert_eq!(region, [p]);
         let mut mesh = mesh;
-        let mut oracle = ContactOracle::new(&mesh, &pos).unwrap();
-        let regrow = |removed: &[VertexId]| coarse_to_fine(&pos, removed);
-        let mut flips = FlipSession::default();
-        let out = pass(
-            &mut mesh,
-            &pos,
-            &mut oracle,
-            (&region, true),
-            regrow,
-            ctx.settings,
-            &mut flips,
-        );
-        assert_eq!(out.unwrap(), Some(1));
+        let (n, out) = coarse_to_fine_pass(&mut mesh, &pos, (&region, true), ctx.settings);
+        assert_eq!((n, out), (Some(1), vec![p]));
         mesh.check().unwrap();
         assert!(!is_stray(&mesh, &sampling, p));
     }
