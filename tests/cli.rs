@@ -280,14 +280,23 @@ fn convert_round_trips_and_optimize_keeps_topology() {
     run_ok(&["convert", ply.to_str().unwrap(), off.to_str().unwrap()]);
     let opt = dir.path().join("opt.obj");
     let report = dir.path().join("opt.json");
-    run_ok(&[
-        "optimize",
-        off.to_str().unwrap(),
-        "-o",
-        opt.to_str().unwrap(),
-        "--report",
-        report.to_str().unwrap(),
-    ]);
+    let optimize = |extra: &[&str]| {
+        let mut args = vec![
+            "optimize",
+            off.to_str().unwrap(),
+            "-o",
+            opt.to_str().unwrap(),
+            "--report",
+            report.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        run_ok(&args)
+    };
+    assert!(optimize(&[]).contains("energy (mean)"));
+    // Quiet, for scripts: the mesh and the report, nothing on stdout.
+    std::fs::remove_file(&opt).unwrap();
+    assert_eq!(optimize(&["--quiet"]), "");
+    assert!(opt.exists());
     let r = json(&report);
     assert_eq!(r["mesh"]["genus"], 0);
     assert_eq!(r["mesh"]["self_intersections"], 0);

@@ -28,12 +28,15 @@ pub struct OptimizeArgs {
     /// Also write the summary as JSON to this file.
     #[arg(long)]
     pub report: Option<PathBuf>,
+    /// No summary and no reader warnings (as `reconstruct --quiet`).
+    #[arg(short, long)]
+    pub quiet: bool,
 }
 
 /// Runs `optimize`.
 pub fn run(args: &OptimizeArgs) -> Result<()> {
     Format::from_path(&args.output)?;
-    let input = super::read_mesh(&args.mesh, None, false)?;
+    let input = super::read_mesh(&args.mesh, None, args.quiet)?;
     let (out, r) = optimize_mesh(
         &input,
         args.flips.criterion.into(),
@@ -49,6 +52,9 @@ pub fn run(args: &OptimizeArgs) -> Result<()> {
             path,
             &serde_json::json!({ "mesh": facts.json(), "optimize": r }),
         )?;
+    }
+    if args.quiet {
+        return Ok(());
     }
     println!("wrote {}", args.output.display());
     for l in facts.lines() {

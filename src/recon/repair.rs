@@ -49,6 +49,16 @@ use super::{ReconError, Silent};
 /// the middle did as well there, but on armadillo's 35-unit bridges it held 4,545 points
 /// and came back worse.
 const BRIDGE_ENDS: f64 = 3.0;
+/// A refused bridge pass is tried once more over the points within this many local spacings
+/// of the bridges' ends. Where two sheets lie a few spacings apart (a man's legs: 4), a
+/// bridge can be a web from one to the other, and a region three spacings about its ends
+/// holds too little of the sheets for them to grow back apart: homer's 50k points, 11.5 ‰
+/// from the truth, the web regrown in every such pass. With six, the web came out (8.76 ‰,
+/// at a lower energy). Only refused passes are tried again, so a kept pass's path is as
+/// before: on the 52 rows of the four suites, homer, camel (13.17 → 13.12) and camel's
+/// vertices (30.7 → 29.0) moved, no row farther. Six from the start lost on balance
+/// (README, *The repair stage*).
+const WIDE_BRIDGE_ENDS: f64 = 6.0;
 /// Points taken out per pass: a quarter of them, at most this many. Regions of a few thousand
 /// points re-grow well and keep a refused pass cheap on large inputs (bunny00's 37,706
 /// vertices: 14.3 ‰ uncapped, 4.0 ‰ at 8,192, 0.96 ‰ at 4,096, 21 ‰ at 2,048; a 100k-point
@@ -291,6 +301,28 @@ pub(super) fn repair(
     Ok(out)
 }
 
+/// How far the region of one pass reaches ([`Context::region`]).
+#[derive(Clone, Copy, Debug)]
+struct Reach {
+    /// About this many points at most.
+    budget: usize,
+    /// The regions of at most this many long edges.
+    edges: usize,
+    /// For a bridge: the local spacings about each of its ends.
+    ends: f64,
+}
+
+impl Reach {
+    /// `budget` points about at most `edges` edges, bridges with `BRIDGE_ENDS` about their ends.
+    fn of(budget: usize, edges: usize) -> Reach {
+        Reach {
+            budget,
+            edges,
+            ends: BRIDGE_ENDS,
+        }
+    }
+}
+
 /// What every pass of one repair reads.
 struct Context<'a> {
     pos: &'a [Point],
@@ -328,17 +360,22 @@ impl Context<'_> {
     }
 
     /// The vertices near the long edges without a blocked endpoint (within half an edge's
-    /// length of its middle, and for a bridge also within `BRIDGE_ENDS` local spacings of
-    /// its ends; for a hanging piece, the whole piece), longest first, at most about
-    /// `budget` of them and near at most `edges` edges; and how many edges they are near.
+    /// length of its middle, and for a bridge also within `reach.ends` local spacings of
+    /// its ends; for a hanging piece, the whole piece), longest first, as far as `reach`
+    /// allows; and how many edges they are near.
     fn region(
         &self,
         mesh: &Mesh,
         long: &Long,
         blocked: &[bool],
-        (budget, edges): (usize, usize),
+        reach: Reach,
         target: Target,
     ) -> (Vec<VertexId>, usize) {
+        let Reach {
+            budget,
+            edges,
+            ends,
+        } = reach;
         let (pos, sampling) = (self.pos, self.sampling);
         let mut seen = vec![false; pos.len()];
         let (mut out, mut near_edges) = (Vec::new(), 0);
@@ -357,9 +394,9 @@ impl Context<'_> {
             let near: Vec<VertexId> = match target {
                 Target::Membrane => about_middle().into_iter().chain([u, v]).collect(),
                 Target::Bridge => {
-                    let ends = [(u, a), (v, b)].into_iter().flat_map(|(w, p)| {
-                        sampling.tree.within(&p, BRIDGE_ENDS * sampling.spacing(w))
-                    });
+                    let ends = [(u, a), (v, b)]
+                        .into_iter()
+                        .flat_map(|(w, p)| sampling.tree.within(&p, ends * sampling.spacing(w)));
                     about_middle()
                         .into_iter()
                         .chain(ends)
@@ -400,6 +437,48 @@ impl Context<'_> {
         (out, near_edges)
     }
 
+    /// One pass over `targets`, judged against the mesh before it (of criterion energy
+    /// `energy`): if kept, the points it reinserted, its energy and the mesh before it;
+    /// if refused, the mesh is restored.
+    fn try_pass(
+        &self,
+        mesh: &mut Mesh,
+        oracle: &mut ContactOracle,
+        flips: &mut FlipSession,
+        (targets, target): (&[VertexId], Target),
+        energy: f64,
+    ) -> Result<Option<(u64, f64, Mesh)>, ReconError> {
+        let (pos, sampling, settings) = (self.pos, self.sampling, self.settings);
+        let (saved_mesh, saved_stats) = (mesh.clone(), flips.stats);
+        let regrow = |removed: &[VertexId]| match target {
+            Target::Hanging => fronts(sampling, removed),
+            _ => coarse_to_fine(pos, removed),
+        };
+        // A stray point's spokes to the far face it hangs from can block one another's
+        // flips, so that it cannot come out alone; its neighbours, that face's ring, go
+        // first then (bull's vertices: a point joined by seven edges of 6–7 local
+        // spacings to a sparse region's ring, 52 ‰ from the truth after a change
+        // elsewhere that moved the passes' path; with the ring out first it came out).
+        // The other kinds take out whole regions already.
+        let rings = target == Target::Stray;
+        match pass(mesh, pos, oracle, (targets, rings), regrow, settings, flips) {
+            Ok(Some(n)) => {
+                let e = settings.criterion.energy(mesh, pos);
+                let now = Fit::of(mesh, e);
+                if now.replaces(&Fit::of(&saved_mesh, energy), pos, &sampling.tree) {
+                    return Ok(Some((n, e, saved_mesh)));
+                }
+            }
+            Ok(None) | Err(ReconError::Unplaced { .. }) => {}
+            Err(e) => return Err(e),
+        }
+        let edited = std::mem::replace(mesh, saved_mesh);
+        flips.stats = saved_stats;
+        // The oracle saw the refused pass's edits, not the restored mesh.
+        oracle.switch(&edited, mesh, pos)?;
+        Ok(None)
+    }
+
     /// Passes over the long edges of `target`'s kind until none is left unblocked, `MAX_REFUSED`
     /// passes were refused or `MAX_WORK` is spent; returns their count before and after.
     fn repair_kind(
@@ -427,63 +506,39 @@ impl Context<'_> {
         // sampling that every pass leaves as they are, it doubled repair's time.
         let mut alone = false;
         while work < MAX_WORK * pos.len() && refused < MAX_REFUSED {
-            let edges = if alone { 1 } else { usize::MAX };
-            let (targets, near_edges) = self.region(mesh, &long, &blocked, (budget, edges), target);
+            let reach = Reach::of(budget, if alone { 1 } else { usize::MAX });
+            let (targets, near_edges) = self.region(mesh, &long, &blocked, reach, target);
             if targets.is_empty() {
                 break;
             }
             work += targets.len();
-            let (saved_mesh, saved_stats) = (mesh.clone(), flips.stats);
-            let regrow = |removed: &[VertexId]| match target {
-                Target::Hanging => fronts(sampling, removed),
-                _ => coarse_to_fine(pos, removed),
-            };
-            // A stray point's spokes to the far face it hangs from can block one another's
-            // flips, so that it cannot come out alone; its neighbours, that face's ring, go
-            // first then (bull's vertices: a point joined by seven edges of 6–7 local
-            // spacings to a sparse region's ring, 52 ‰ from the truth after a change
-            // elsewhere that moved the passes' path; with the ring out first it came out).
-            // The other kinds take out whole regions already.
-            let rings = target == Target::Stray;
-            let kept = match pass(
-                mesh,
-                pos,
-                oracle,
-                (&targets, rings),
-                regrow,
-                settings,
-                flips,
-            ) {
-                Ok(Some(n)) => {
-                    let e = settings.criterion.energy(mesh, pos);
-                    let better = Fit::of(mesh, e).replaces(
-                        &Fit::of(&saved_mesh, energy),
-                        pos,
-                        &sampling.tree,
-                    );
-                    if better {
-                        let now = long.after(&saved_mesh, mesh, pos, sampling, target);
-                        (long, energy) = (now, e);
-                        out.passes += 1;
-                        out.reinserted += n;
-                    }
-                    better
+            let mut kept = self.try_pass(mesh, oracle, flips, (&targets, target), energy)?;
+            // A bridge region refused is tried once more with wider ends (`WIDE_BRIDGE_ENDS`);
+            // if that is refused too, only the first region is blocked, as before.
+            if kept.is_none() && target == Target::Bridge {
+                let wide = Reach {
+                    ends: WIDE_BRIDGE_ENDS,
+                    ..reach
+                };
+                let (wider, _) = self.region(mesh, &long, &blocked, wide, target);
+                if wider.len() > targets.len() {
+                    kept = self.try_pass(mesh, oracle, flips, (&wider, target), energy)?;
                 }
-                Ok(None) | Err(ReconError::Unplaced { .. }) => false,
-                Err(e) => return Err(e),
-            };
-            alone = !kept && near_edges > 1 && target == Target::Membrane;
-            if !kept {
+            }
+            if let Some((n, e, before)) = &kept {
+                let now = long.after(before, mesh, pos, sampling, target);
+                (long, energy) = (now, *e);
+                out.passes += 1;
+                out.reinserted += n;
+            }
+            alone = kept.is_none() && near_edges > 1 && target == Target::Membrane;
+            if kept.is_none() {
                 refused += 1;
-                let edited = std::mem::replace(mesh, saved_mesh);
-                flips.stats = saved_stats;
                 if !alone {
                     for v in targets {
                         blocked[v as usize] = true;
                     }
                 }
-                // The oracle saw the refused pass's edits, not the restored mesh.
-                oracle.switch(&edited, mesh, pos)?;
             }
         }
         Ok((before, long.edges.len() as u64))
@@ -613,7 +668,13 @@ mod tests {
         assert_eq!(long.edges.len(), 24);
         let ctx = mean_mefa(&pos, &sampling);
         let none = vec![false; pos.len()];
-        let (mut region, _) = ctx.region(&mesh, &long, &none, (64, usize::MAX), Target::Hanging);
+        let (mut region, _) = ctx.region(
+            &mesh,
+            &long,
+            &none,
+            Reach::of(64, usize::MAX),
+            Target::Hanging,
+        );
         region.sort_unstable();
         let bottom: Vec<u32> = (0..12).chain([24]).collect();
         let top: Vec<u32> = (12..24).chain([25]).collect();
@@ -621,7 +682,13 @@ mod tests {
         assert!(region == bottom || region == top, "{region:?}");
         // A cap larger than a pass is left alone.
         assert!(ctx
-            .region(&mesh, &long, &none, (12, usize::MAX), Target::Hanging)
+            .region(
+                &mesh,
+                &long,
+                &none,
+                Reach::of(12, usize::MAX),
+                Target::Hanging
+            )
             .0
             .is_empty());
         // Three rings: the band edges are no bridges, so nothing hangs.
@@ -630,6 +697,43 @@ mod tests {
         assert!(Long::find(&mesh, &pos, &sampling, Target::Hanging)
             .edges
             .is_empty());
+    }
+
+    #[test]
+    fn a_bridges_region_reaches_about_its_ends() {
+        // The band of a two-ring tube is all bridges. With nothing about its ends, the
+        // first one's region is what lies about its middle; with `BRIDGE_ENDS` local spacings (1.73 on a rim) about
+        // them, both rims and both caps' centres, but the rings are 6 apart.
+        let (mesh, pos) = tube(2);
+        let sampling = Sampling::over(&pos);
+        let long = Long::find(&mesh, &pos, &sampling, Target::Bridge);
+        let ctx = mean_mefa(&pos, &sampling);
+        let none = vec![false; pos.len()];
+        let region = |ends| {
+            let reach = Reach {
+                budget: pos.len(),
+                edges: 1,
+                ends,
+            };
+            let (mut r, n) = ctx.region(&mesh, &long, &none, reach, Target::Bridge);
+            assert_eq!(n, 1);
+            r.sort_unstable();
+            r
+        };
+        // Within half its length of its middle: the corners of its two faces, a square's
+        // diagonal across the band.
+        let h = long.edges[0].1;
+        let mut quad = vec![mesh.origin(h), mesh.target(h)];
+        quad.extend([h, mesh.twin(h)].map(|h| mesh.opposite(h)));
+        quad.sort_unstable();
+        assert_eq!(region(0.0), quad);
+        assert_eq!(
+            region(BRIDGE_ENDS),
+            (0..pos.len() as u32).collect::<Vec<_>>()
+        );
+        // 0.6 spacings (1.04): each end, its rim's four nearest and its cap's centre.
+        assert_eq!(region(0.6).len(), 2 * 6);
+        assert!(quad.iter().all(|v| region(0.6).contains(v)));
     }
 
     #[test]
@@ -666,9 +770,10 @@ mod tests {
         let long = Long::find(&mesh, &pos, &sampling, Target::Membrane);
         let ctx = mean_mefa(&pos, &sampling);
         let none = vec![false; pos.len()];
-        let whole = (pos.len(), usize::MAX);
+        let whole = Reach::of(pos.len(), usize::MAX);
         let (all, edges) = ctx.region(&mesh, &long, &none, whole, Target::Membrane);
-        let (one, just) = ctx.region(&mesh, &long, &none, (pos.len(), 1), Target::Membrane);
+        let first = Reach::of(pos.len(), 1);
+        let (one, just) = ctx.region(&mesh, &long, &none, first, Target::Membrane);
         assert_eq!(just, 1);
         assert!(edges > 1, "{edges}");
         // The longest edge's region comes first in the whole one, and is less.
@@ -714,7 +819,13 @@ mod tests {
         // The pass takes out the stray point alone, and puts it back beside its nearest.
         let ctx = mean_mefa(&pos, &sampling);
         let none = vec![false; pos.len()];
-        let (region, _) = ctx.region(&mesh, &long, &none, (64, usize::MAX), Target::Stray);
+        let (region, _) = ctx.region(
+            &mesh,
+            &long,
+            &none,
+            Reach::of(64, usize::MAX),
+            Target::Stray,
+        );
         assert_eq!(region, [p]);
         let mut mesh = mesh;
         let (n, out) = coarse_to_fine_pass(&mut mesh, &pos, (&region, true), ctx.settings);
