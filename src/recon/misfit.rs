@@ -50,12 +50,8 @@ impl<'a> Fit<'a> {
             now: misfit(pos, tree, &made),
             was: misfit(pos, tree, &gone),
             energies: (self.energy, other.energy),
+            same: gone.is_empty() && made.is_empty(),
         }
-    }
-
-    /// Whether this triangulation should replace `other` ([`Judgement::replaces`]).
-    pub fn replaces(&self, other: &Fit, pos: &[Point], tree: &KdTree) -> bool {
-        self.against(other, pos, tree).replaces()
     }
 }
 
@@ -68,9 +64,16 @@ pub(super) struct Judgement {
     was: f64,
     /// The one's energy and the other's.
     energies: (f64, f64),
+    /// Whether they have the same triangles.
+    same: bool,
 }
 
 impl Judgement {
+    /// The two have the same triangles: whatever made them, it made no other.
+    pub fn same(&self) -> bool {
+        self.same
+    }
+
     /// Whether a repair pass is kept: its faces lie closer to the points than those they
     /// replace, and its energy is not higher, unless they lie [`FAR_CLOSER`].
     pub fn replaces(&self) -> bool {
@@ -219,13 +222,13 @@ mod tests {
             .flat_map(|&t| on_triangle(&pos, t, 40))
             .collect();
         let tree = KdTree::over(&fine);
-        let fit = Fit::of;
-        assert!(fit(&surface, 2.0).replaces(&fit(&cut, 1.0), &pos, &tree));
-        assert!(!fit(&cut, 1.0).replaces(&fit(&surface, 2.0), &pos, &tree));
-        assert!(!fit(&cut, 1.0)
-            .against(&fit(&surface, 2.0), &pos, &tree)
-            .settled());
-        assert!(!fit(&surface, 1.0).replaces(&fit(&surface, 2.0), &pos, &tree));
+        assert!(judge((&surface, 2.0), (&cut, 1.0), &pos, &tree).replaces());
+        assert!(!judge((&cut, 1.0), (&surface, 2.0), &pos, &tree).replaces());
+        assert!(!judge((&cut, 1.0), (&surface, 2.0), &pos, &tree).settled());
+        assert!(!judge((&surface, 1.0), (&surface, 2.0), &pos, &tree).replaces());
+        // Only the same triangles are the same, whatever the energies.
+        assert!(judge((&surface, 1.0), (&surface, 2.0), &pos, &tree).same());
+        assert!(!judge((&cut, 1.0), (&surface, 1.0), &pos, &tree).same());
         // Among starts too the far closer one prevails at a higher energy, and the other
         // does not at a lower one.
         assert!(judge((&surface, 2.0), (&cut, 1.0), &pos, &tree).prevails());
@@ -240,19 +243,15 @@ mod tests {
         let tree = KdTree::over(&both);
         let (was, now) = (misfit(&pos, &tree, &made), misfit(&pos, &tree, &gone));
         assert!(FAR_CLOSER * was < now && now < was, "{now} vs {was}");
-        assert!(fit(&surface, 1.0).replaces(&fit(&cut, 1.0), &pos, &tree));
-        assert!(!fit(&surface, 1.5).replaces(&fit(&cut, 1.0), &pos, &tree));
+        assert!(judge((&surface, 1.0), (&cut, 1.0), &pos, &tree).replaces());
+        assert!(!judge((&surface, 1.5), (&cut, 1.0), &pos, &tree).replaces());
         // Among starts the far closer one prevails whatever the energies, and where neither
         // is far closer the lower energy does.
         assert!(!judge((&surface, 1.5), (&cut, 1.0), &pos, &tree).prevails());
         assert!(judge((&cut, 1.0), (&surface, 1.5), &pos, &tree).prevails());
         assert!(!judge((&cut, 1.0), (&surface, 1.0), &pos, &tree).prevails());
         // Neither far closer: the two are settled, whichever is judged against which.
-        assert!(fit(&surface, 1.5)
-            .against(&fit(&cut, 1.0), &pos, &tree)
-            .settled());
-        assert!(fit(&cut, 1.0)
-            .against(&fit(&surface, 1.5), &pos, &tree)
-            .settled());
+        assert!(judge((&surface, 1.5), (&cut, 1.0), &pos, &tree).settled());
+        assert!(judge((&cut, 1.0), (&surface, 1.5), &pos, &tree).settled());
     }
 }

@@ -323,6 +323,16 @@ impl Reach {
     }
 }
 
+/// What became of one repair pass.
+#[derive(Debug)]
+enum Attempt {
+    /// Kept: the points it reinserted, the energy after it and the mesh before it.
+    Kept(u64, f64, Mesh),
+    /// Refused and undone; `regrew`: it had made other faces than it took out (or found
+    /// no place for some point), not the region as it was.
+    Refused { regrew: bool },
+}
+
 /// What every pass of one repair reads.
 struct Context<'a> {
     pos: &'a [Point],
@@ -438,8 +448,7 @@ impl Context<'_> {
     }
 
     /// One pass over `targets`, judged against the mesh before it (of criterion energy
-    /// `energy`): if kept, the points it reinserted, its energy and the mesh before it;
-    /// if refused, the mesh is restored.
+    /// `energy`); if refused, the mesh is restored.
     fn try_pass(
         &self,
         mesh: &mut Mesh,
@@ -447,7 +456,7 @@ impl Context<'_> {
         flips: &mut FlipSession,
         (targets, target): (&[VertexId], Target),
         energy: f64,
-    ) -> Result<Option<(u64, f64, Mesh)>, ReconError> {
+    ) -> Result<Attempt, ReconError> {
         let (pos, sampling, settings) = (self.pos, self.sampling, self.settings);
         let (saved_mesh, saved_stats) = (mesh.clone(), flips.stats);
         let regrow = |removed: &[VertexId]| match target {
@@ -461,22 +470,25 @@ impl Context<'_> {
         // elsewhere that moved the passes' path; with the ring out first it came out).
         // The other kinds take out whole regions already.
         let rings = target == Target::Stray;
-        match pass(mesh, pos, oracle, (targets, rings), regrow, settings, flips) {
+        let regrew = match pass(mesh, pos, oracle, (targets, rings), regrow, settings, flips) {
             Ok(Some(n)) => {
                 let e = settings.criterion.energy(mesh, pos);
-                let now = Fit::of(mesh, e);
-                if now.replaces(&Fit::of(&saved_mesh, energy), pos, &sampling.tree) {
-                    return Ok(Some((n, e, saved_mesh)));
+                let judged =
+                    Fit::of(mesh, e).against(&Fit::of(&saved_mesh, energy), pos, &sampling.tree);
+                if judged.replaces() {
+                    return Ok(Attempt::Kept(n, e, saved_mesh));
                 }
+                !judged.same()
             }
-            Ok(None) | Err(ReconError::Unplaced { .. }) => {}
+            Ok(None) => false,
+            Err(ReconError::Unplaced { .. }) => true,
             Err(e) => return Err(e),
-        }
+        };
         let edited = std::mem::replace(mesh, saved_mesh);
         flips.stats = saved_stats;
         // The oracle saw the refused pass's edits, not the restored mesh.
         oracle.switch(&edited, mesh, pos)?;
-        Ok(None)
+        Ok(Attempt::Refused { regrew })
     }
 
     /// Passes over the long edges of `target`'s kind until none is left unblocked, `MAX_REFUSED`
@@ -512,27 +524,34 @@ impl Context<'_> {
                 break;
             }
             work += targets.len();
-            let mut kept = self.try_pass(mesh, oracle, flips, (&targets, target), energy)?;
-            // A bridge region refused is tried once more with wider ends (`WIDE_BRIDGE_ENDS`);
-            // if that is refused too, only the first region is blocked, as before.
-            if kept.is_none() && target == Target::Bridge {
+            let mut attempt = self.try_pass(mesh, oracle, flips, (&targets, target), energy)?;
+            // A bridge region refused is tried once more with wider ends (`WIDE_BRIDGE_ENDS`),
+            // unless it grew back face for face as it was: on a 100k sphere the bridges are
+            // gaps of the sampling that every region about them leaves as they are, and
+            // trying those again cost repair 0.4 → 1.2 s. If the second try is refused too,
+            // only the first region is blocked, as before.
+            if target == Target::Bridge && matches!(attempt, Attempt::Refused { regrew: true }) {
                 let wide = Reach {
                     ends: WIDE_BRIDGE_ENDS,
                     ..reach
                 };
                 let (wider, _) = self.region(mesh, &long, &blocked, wide, target);
                 if wider.len() > targets.len() {
-                    kept = self.try_pass(mesh, oracle, flips, (&wider, target), energy)?;
+                    attempt = self.try_pass(mesh, oracle, flips, (&wider, target), energy)?;
                 }
             }
-            if let Some((n, e, before)) = &kept {
-                let now = long.after(before, mesh, pos, sampling, target);
-                (long, energy) = (now, *e);
-                out.passes += 1;
-                out.reinserted += n;
-            }
-            alone = kept.is_none() && near_edges > 1 && target == Target::Membrane;
-            if kept.is_none() {
+            let kept = match attempt {
+                Attempt::Kept(n, e, before) => {
+                    long = long.after(&before, mesh, pos, sampling, target);
+                    energy = e;
+                    out.passes += 1;
+                    out.reinserted += n;
+                    true
+                }
+                Attempt::Refused { .. } => false,
+            };
+            alone = !kept && near_edges > 1 && target == Target::Membrane;
+            if !kept {
                 refused += 1;
                 if !alone {
                     for v in targets {
