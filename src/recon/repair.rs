@@ -10,19 +10,19 @@
 //! two, the smaller piece *hangs* on it ([`super::pieces`]). *Stray points*: a point joined
 //! to none of its nearest points, by long edges to a face far away. Emptying the region
 //! undoes them: every vertex near a long edge (within half its length of its middle; about
-//! a bridge's ends too; a hanging piece whole; a stray point alone, or after its mesh
-//! neighbours when it cannot come out alone) is flipped down to degree 3 and removed (each
-//! step exact-checked like any flip), then the removed points go back into the faces
-//! nearest them (coarse to fine; a hanging piece front by front from where it meets the
-//! rest), and the region is optimised again.
+//! a bridge's ends too, wider on a second try; a hanging piece whole; a stray point alone,
+//! or after its mesh neighbours when it cannot come out alone) is flipped down to degree 3
+//! and removed (each step exact-checked like any flip), then the removed points go back
+//! into the faces nearest them (coarse to fine; a hanging piece front by front from where
+//! it meets the rest), and the region is optimised again.
 //!
 //! A pass is kept only if the faces it made lie closer to the points than the faces it
 //! replaced ([`super::misfit`]: the squared distance to the nearest point, integrated over
 //! their area) and the criterion's energy did not rise (or they are over twice as close:
-//! [`super::misfit::FAR_CLOSER`]); otherwise the mesh is restored, so repair never loses a point. (Closeness
-//! alone is not enough: a folded cap lies on its points too. On a sphere cut by 40 x-planes
-//! re-inserting a cap folded it, doubling the Hausdorff distance and raising the
-//! mean-curvature energy by 19 %.) Until stop 20 a pass had to shorten the long edges
+//! [`super::misfit::FAR_CLOSER`]); otherwise the mesh is restored, so repair never loses a
+//! point. (Closeness alone is not enough: a folded cap lies on its points too. On a sphere
+//! cut by 40 x-planes re-inserting a cap folded it, doubling the Hausdorff distance and
+//! raising the mean-curvature energy by 19 %.) Until stop 20 a pass had to shorten the long edges
 //! instead; on bunny00 cut by 100 planes the first pass mended the worst membrane (its
 //! longest edge 0.79 → 0.57) but left more edges slightly long across the slice gaps, was
 //! refused, and its region stayed blocked: 108 ‰ from the truth, 5.1 ‰ with this rule
@@ -721,8 +721,9 @@ mod tests {
     #[test]
     fn a_bridges_region_reaches_about_its_ends() {
         // The band of a two-ring tube is all bridges. With nothing about its ends, the
-        // first one's region is what lies about its middle; with `BRIDGE_ENDS` local spacings (1.73 on a rim) about
-        // them, both rims and both caps' centres, but the rings are 6 apart.
+        // first one's region is what lies about its middle; with `BRIDGE_ENDS` local
+        // spacings (1.73 on a rim) about them, both rims and both caps' centres (the rings
+        // are 6 apart).
         let (mesh, pos) = tube(2);
         let sampling = Sampling::over(&pos);
         let long = Long::find(&mesh, &pos, &sampling, Target::Bridge);
