@@ -870,6 +870,43 @@ mod tests {
     }
 
     #[test]
+    fn a_pass_that_grows_its_region_back_as_it_was_says_so() {
+        // A geodesic sphere is the optimum the regrowth finds again: a region taken out and
+        // put back comes back face for face, is refused (no closer) and did not regrow, so a
+        // bridge pass would not be tried again wider (the 100k sphere's gaps).
+        let sphere = crate::data::geodesic_sphere(1.0, 6);
+        let pos = sphere.vertices.clone();
+        let base = Mesh::from_faces(pos.len(), &sphere.faces).unwrap();
+        let sampling = Sampling::over(&pos);
+        let ctx = mean_mefa(&pos, &sampling);
+        let energy = ctx.settings.criterion.energy(&base, &pos);
+        let region: Vec<VertexId> = std::iter::once(0).chain(base.link(0)).collect();
+        // The whole region comes out, and goes back as it was.
+        let mut again = base.clone();
+        let (n, out) = coarse_to_fine_pass(&mut again, &pos, (&region, false), ctx.settings);
+        assert_eq!((n, out.len()), (Some(region.len() as u64), region.len()));
+        let (gone, made) = again.replaced_triangles(&base);
+        assert!(gone.is_empty() && made.is_empty());
+        let mut mesh = base.clone();
+        let mut oracle = ContactOracle::new(&mesh, &pos).unwrap();
+        let mut flips = FlipSession::default();
+        let attempt = ctx
+            .try_pass(
+                &mut mesh,
+                &mut oracle,
+                &mut flips,
+                (&region, Target::Bridge),
+                energy,
+            )
+            .unwrap();
+        assert!(
+            matches!(attempt, Attempt::Refused { regrew: false }),
+            "{attempt:?}"
+        );
+        assert!(mesh.replaced_triangles(&base).0.is_empty());
+    }
+
+    #[test]
     fn repair_brings_the_mesh_closer() {
         // A sample on which repair keeps a pass: of 42 blob samples of 1,500 points (blobs
         // 3–8, seeds 1–7) it kept one on six since the points are numbered in space order,
