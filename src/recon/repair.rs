@@ -620,7 +620,7 @@ mod tests {
         assert!(!stuck.is_empty());
         let mut freed = 0;
         for &v in &stuck {
-            let try_pass = |rings: bool| {
+            let run_pass = |rings: bool| {
                 let mut mesh = base.clone();
                 let (n, out) = coarse_to_fine_pass(&mut mesh, &pos, (&[v], rings), settings);
                 // Whatever came out went back: every point is a vertex again, embedded.
@@ -632,8 +632,8 @@ mod tests {
                     .is_empty());
                 (n, out)
             };
-            assert_eq!(try_pass(false), (None, vec![]));
-            let (n, out) = try_pass(true);
+            assert_eq!(run_pass(false), (None, vec![]));
+            let (n, out) = run_pass(true);
             if out.contains(&v) {
                 freed += 1;
                 // Only it and its neighbours came out.
