@@ -176,17 +176,21 @@ pub fn run(args: &ReconstructArgs) -> Result<()> {
         );
         if opts.repair {
             println!(
-                "repair              {} membrane, {} bridge, {} separating-bridge and {} stray-point edges before, {}, {}, {} and {} after ({} points re-inserted in {} passes)",
+                "repair              {} membrane, {} bridge, {} separating-bridge and {} stray-point edges and {} far faces before, {}, {}, {}, {} and {} after ({} points re-inserted in {} passes kept; {} passes over {} points refused and undone)",
                 r.repair.long_edges_before,
                 r.repair.bridges_before,
                 r.repair.hanging_before,
                 r.repair.strays_before,
+                r.repair.far_before,
                 r.repair.long_edges_after,
                 r.repair.bridges_after,
                 r.repair.hanging_after,
                 r.repair.strays_after,
+                r.repair.far_after,
                 r.repair.reinserted,
-                r.repair.passes
+                r.repair.passes,
+                r.repair.refused,
+                r.repair.refused_points
             );
         }
         if r.starts.len() == 1 && opts.starts == Starts::Auto {

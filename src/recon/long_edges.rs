@@ -14,6 +14,7 @@ use crate::geometry::kdtree::KdTree;
 use crate::geometry::Point;
 use crate::mesh::{HalfEdgeId, Mesh, VertexId};
 
+use super::far_faces::far_faces;
 use super::pieces::Pieces;
 
 /// The neighbour whose distance measures the local spacing.
@@ -119,6 +120,9 @@ pub(super) enum Target {
     /// its pass takes the piece out whole and grows it back front by front from where it
     /// meets the rest, so that it does not regrow across the gap.
     Hanging,
+    /// Not edges but faces: those far from every point ([`super::far_faces`]), each listed
+    /// by its first half-edge. Their passes regrow front by front, as hanging pieces do.
+    Far,
 }
 
 /// Whether none of `v`'s mesh neighbours is among its `SPACING_NEIGHBOUR` nearest points.
@@ -130,7 +134,8 @@ pub(super) fn is_stray(mesh: &Mesh, sampling: &Sampling, v: VertexId) -> bool {
 /// The long edges of one kind, and for hanging pieces the pieces they hang on.
 pub(super) struct Long {
     /// (Excess length, half-edge), longest excess first; each edge by its smaller
-    /// half-edge, as [`Mesh::edges`] gives it.
+    /// half-edge, as [`Mesh::edges`] gives it (for `Target::Far`: excess distance, each
+    /// face by its first half-edge).
     pub(super) edges: Vec<(f64, HalfEdgeId)>,
     /// For `Target::Hanging`: the mesh cut at every bridge. It stays valid as long as the
     /// mesh it was cut from: a refused pass restores that mesh, ids included.
@@ -141,6 +146,9 @@ impl Long {
     /// The long edges of `target`'s kind in `mesh`: edges longer than `LONG` local spacings
     /// that pass `target`'s test.
     pub(super) fn find(mesh: &Mesh, pos: &[Point], sampling: &Sampling, target: Target) -> Long {
+        if target == Target::Far {
+            return Long::from_found(mesh, far_faces(mesh, pos, sampling), target);
+        }
         let edges: Vec<HalfEdgeId> = mesh.edges().collect();
         let found = edges
             .par_iter()
@@ -152,7 +160,8 @@ impl Long {
     /// The long edges of `mesh` as it is after a pass, `self` being those of `before`, the
     /// mesh before it: an edge can change kind only where a face at one of its ends
     /// changed, so only the edges at such vertices are tested again. Hanging pieces depend
-    /// on the whole mesh, so that kind is found from scratch.
+    /// on the whole mesh, so that kind is found from scratch, and so are far faces, whose
+    /// passes are few.
     pub(super) fn after(
         &self,
         before: &Mesh,
@@ -161,7 +170,7 @@ impl Long {
         sampling: &Sampling,
         target: Target,
     ) -> Long {
-        if target == Target::Hanging {
+        if matches!(target, Target::Hanging | Target::Far) {
             return Long::find(mesh, pos, sampling, target);
         }
         let touched = mesh.changed_vertices(before);
@@ -238,6 +247,7 @@ fn excess(
                     .any(|(p, n)| (w - p).dot(n).abs() > FLAT * len)
             })
         }
+        Target::Far => unreachable!("far faces are found by face"),
         Target::Bridge | Target::Hanging => {
             crowding().is_empty()
                 && [a, b]

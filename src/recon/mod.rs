@@ -4,6 +4,7 @@
 mod carcase;
 mod completion;
 mod error;
+mod far_faces;
 mod insert;
 mod long_edges;
 pub mod merge;

@@ -1,5 +1,5 @@
 //! Repair (beyond the thesis; open problem 8.3.1): take out the points around edges far longer
-//! than the sampling there, and insert them again.
+//! than the sampling there, or faces far from every point, and insert them again.
 //!
 //! Insertion plus flips leaves three kinds of long edges no flip sequence the optimiser can
 //! see undoes. *Membranes*: a few long triangles spanning a concavity whose points went in
@@ -8,13 +8,15 @@
 //! sheet of the surface to a nearby other one, across the empty gap between them, where the
 //! surface should fold round instead; when such a bridge is a tube that cuts the mesh in
 //! two, the smaller piece *hangs* on it ([`super::pieces`]). *Stray points*: a point joined
-//! to none of its nearest points, by long edges to a face far away. Emptying the region
+//! to none of its nearest points, by long edges to a face far away. And where those passes
+//! are done, *webs*: faces far from every point ([`super::far_faces`]). Emptying the region
 //! undoes them: every vertex near a long edge (within half its length of its middle; about
 //! a bridge's ends too, wider on a second try; a hanging piece whole; a stray point alone,
-//! or after its mesh neighbours when it cannot come out alone) is flipped down to degree 3
-//! and removed (each step exact-checked like any flip), then the removed points go back
-//! into the faces nearest them (coarse to fine; a hanging piece front by front from where
-//! it meets the rest), and the region is optimised again.
+//! or after its mesh neighbours when it cannot come out alone; about a web's faces, the
+//! points beneath it) is flipped down to degree 3 and removed (each step exact-checked like
+//! any flip), then the removed points go back into the faces nearest them (coarse to fine;
+//! a hanging piece and a web front by front from where they meet the rest), and the region
+//! is optimised again.
 //!
 //! A pass is kept only if the faces it made lie closer to the points than the faces it
 //! replaced ([`super::misfit`]: the squared distance to the nearest point, integrated over
@@ -34,6 +36,7 @@ use crate::kernel::collinear;
 use crate::mesh::{HalfEdgeId, Mesh, VertexId};
 
 use super::completion::complete;
+use super::far_faces::far_face;
 use super::long_edges::{is_stray, Long, Sampling, Target};
 use super::misfit::Fit;
 use super::optimize::{flip_is_legal, FlipSession, OptimizeSettings};
@@ -64,6 +67,11 @@ const WIDE_BRIDGE_ENDS: f64 = 6.0;
 /// vertices: 14.3 ‰ uncapped, 4.0 ‰ at 8,192, 0.96 ‰ at 4,096, 21 ‰ at 2,048; a 100k-point
 /// sphere's repair took 29 s instead of 94 s).
 const MAX_REGION: usize = 4096;
+/// A pass over far faces takes out at most this many points. A web is a few faces over a
+/// few hundred points (homer's 50k points: 6 faces, 813 points); where far faces are the
+/// rule, across the gaps of a slice stack, no pass over them was kept, and regions of up
+/// to `MAX_REGION` points made three refused passes cost fandisk's 100 z-slices 28 s.
+const MAX_WEB_REGION: usize = 1024;
 /// Refused passes after which repair of one kind gives up.
 const MAX_REFUSED: usize = 3;
 /// Repair takes out at most this many times as many points as there are, in all passes:
@@ -96,6 +104,25 @@ pub struct RepairStats {
     pub strays_before: u64,
     /// Long edges at stray points after.
     pub strays_after: u64,
+    /// Far faces (webs: [`super::far_faces`]) before, after the other kinds were repaired.
+    pub far_before: u64,
+    /// Far faces after.
+    pub far_after: u64,
+    /// Passes refused and undone on the way to the mesh kept (a second try of a region
+    /// counts as a pass of its own): with `refused_points`, where repair's time went when
+    /// it kept little.
+    pub refused: u64,
+    /// Points in the regions of the refused passes.
+    pub refused_points: u64,
+}
+
+impl RepairStats {
+    fn count_refusal(&mut self, attempt: &Attempt, region: usize) {
+        if let Attempt::Refused { .. } = attempt {
+            self.refused += 1;
+            self.refused_points += region as u64;
+        }
+    }
 }
 
 /// Flips `v` down to degree 3 (shortest new edge first, every flip exact-checked) and removes
@@ -259,8 +286,8 @@ fn fronts(sampling: &Sampling, removed: &[VertexId]) -> Vec<Vec<u32>> {
 
 /// Repairs `mesh` (every point of `pos` a vertex) region by region, keeping the passes that
 /// bring the surface closer to the points without raising the energy: membranes, then
-/// hanging pieces and bridges (in the better of two orders), then stray points, each with
-/// its own budget, so passes refused over one kind never use up another's.
+/// hanging pieces and bridges (in the better of two orders), then stray points, then far
+/// faces, each with its own budget, so passes refused over one kind never use up another's.
 pub(super) fn repair(
     mesh: &mut Mesh,
     pos: &[Point],
@@ -298,6 +325,12 @@ pub(super) fn repair(
             oracle.switch(&second, mesh, pos)?;
         }
     }
+    // Last, where the other kinds are done: a web they left, found by its faces and
+    // regrown front by front (on camel's 50k points coarse to fine grew the web across a
+    // leg back in every pass, front by front the tent under its belly came out). Run in
+    // each of the two orders above, it would double its cost for what one run finds.
+    let far = ctx.repair_kind(mesh, oracle, flips, Target::Far, &mut out)?;
+    (out.far_before, out.far_after) = far;
     Ok(out)
 }
 
@@ -308,7 +341,8 @@ struct Reach {
     budget: usize,
     /// The regions of at most this many long edges.
     edges: usize,
-    /// For a bridge: the local spacings about each of its ends.
+    /// For a bridge: the local spacings about each of its ends; for a far face, about its
+    /// centroid beyond the nearest point.
     ends: f64,
 }
 
@@ -426,6 +460,23 @@ impl Context<'_> {
                     })
                     .filter(|vs| vs.len() <= budget)
                     .unwrap_or_default(),
+                // The points beneath a web: where its sheets should lie.
+                Target::Far => {
+                    let f = mesh.face_of(h);
+                    let corners = mesh.face(f);
+                    match far_face(mesh, pos, sampling, f) {
+                        Some(far) if !corners.iter().any(|&w| blocked[w as usize]) => {
+                            let r = far.distance + ends * far.spacing;
+                            sampling
+                                .tree
+                                .within(&far.centroid, r)
+                                .into_iter()
+                                .chain(corners)
+                                .collect()
+                        }
+                        _ => Vec::new(),
+                    }
+                }
                 // A stray point alone: its nearest points are where it belongs (if it
                 // cannot come out alone, its mesh neighbours come out first: `pass`).
                 Target::Stray => [u, v]
@@ -460,7 +511,7 @@ impl Context<'_> {
         let (pos, sampling, settings) = (self.pos, self.sampling, self.settings);
         let (saved_mesh, saved_stats) = (mesh.clone(), flips.stats);
         let regrow = |removed: &[VertexId]| match target {
-            Target::Hanging => fronts(sampling, removed),
+            Target::Hanging | Target::Far => fronts(sampling, removed),
             _ => coarse_to_fine(pos, removed),
         };
         // A stray point's spokes to the far face it hangs from can block one another's
@@ -504,7 +555,10 @@ impl Context<'_> {
         let (pos, sampling, settings) = (self.pos, self.sampling, self.settings);
         let mut long = Long::find(mesh, pos, sampling, target);
         let before = long.edges.len() as u64;
-        let budget = (pos.len() / 4).clamp(64, MAX_REGION);
+        let mut budget = (pos.len() / 4).clamp(64, MAX_REGION);
+        if target == Target::Far {
+            budget = budget.min(MAX_WEB_REGION);
+        }
         let mut energy = settings.criterion.energy(mesh, pos);
         // Vertices of refused regions: left alone from then on (a refused region of several
         // membranes is not blocked, see `alone`).
@@ -525,6 +579,7 @@ impl Context<'_> {
             }
             work += targets.len();
             let mut attempt = self.try_pass(mesh, oracle, flips, (&targets, target), energy)?;
+            out.count_refusal(&attempt, targets.len());
             // A bridge region refused is tried once more with wider ends (`WIDE_BRIDGE_ENDS`),
             // unless it grew back face for face as it was: on a 100k sphere the bridges are
             // gaps of the sampling that every region about them leaves as they are, and
@@ -538,6 +593,7 @@ impl Context<'_> {
                 let (wider, _) = self.region(mesh, &long, &blocked, wide, target);
                 if wider.len() > targets.len() {
                     attempt = self.try_pass(mesh, oracle, flips, (&wider, target), energy)?;
+                    out.count_refusal(&attempt, wider.len());
                 }
             }
             let kept = match attempt {
@@ -757,6 +813,51 @@ mod tests {
     }
 
     #[test]
+    fn a_far_faces_region_reaches_the_points_beneath_it() {
+        // The band faces of a two-ring tube are 6 long on rims of spacing 1.73: their
+        // centroids lie 2 from every point, far; the caps' faces are not.
+        let (mesh, pos) = tube(2);
+        let sampling = Sampling::over(&pos);
+        let long = Long::find(&mesh, &pos, &sampling, Target::Far);
+        assert_eq!(long.edges.len(), 24);
+        let band = |h: HalfEdgeId| {
+            let [a, b, c] = mesh.face(mesh.face_of(h));
+            (a < 24 && b < 24 && c < 24) && (a / 12 != b / 12 || b / 12 != c / 12)
+        };
+        assert!(long.edges.iter().all(|&(x, h)| x > 0.0 && band(h)));
+        let ctx = mean_mefa(&pos, &sampling);
+        let region = |ends, blocked: &[bool]| {
+            let reach = Reach {
+                budget: pos.len(),
+                edges: 1,
+                ends,
+            };
+            let (mut r, _) = ctx.region(&mesh, &long, blocked, reach, Target::Far);
+            r.sort_unstable();
+            r
+        };
+        let none = vec![false; pos.len()];
+        // A fifth of a spacing beyond the nearest point: its corners and the points of the
+        // near rim about them (the face's centroid is 2 from that rim, 4 from the other);
+        // `BRIDGE_ENDS` spacings: every point.
+        let first = mesh.face(mesh.face_of(long.edges[0].1));
+        let near = region(0.2, &none);
+        assert!(first.iter().all(|v| near.contains(v)), "{near:?}");
+        let far_rim = u32::from(first.iter().filter(|&&v| v < 12).count() != 1);
+        let other_rim = |v: &u32| *v < 24 && v / 12 == far_rim && !first.contains(v);
+        assert!(
+            near.len() < 12 && !near.iter().any(other_rim),
+            "{near:?} {first:?}"
+        );
+        let all: Vec<u32> = (0..pos.len() as u32).collect();
+        assert_eq!(region(BRIDGE_ENDS, &none), all);
+        // Every band face has a corner on each rim: one blocked rim leaves none to take.
+        let mut bottom = vec![false; pos.len()];
+        bottom[..12].fill(true);
+        assert!(region(BRIDGE_ENDS, &bottom).is_empty());
+    }
+
+    #[test]
     fn fronts_grow_from_the_points_left_in_the_mesh() {
         // A row of points 1 apart; the last 20 are taken out. Their fronts start next to
         // the 10 left and move outwards, whatever order they were taken out in.
@@ -904,6 +1005,13 @@ mod tests {
             "{attempt:?}"
         );
         assert!(mesh.replaced_triangles(&base).0.is_empty());
+        // The report counts the refused pass and its region.
+        let mut stats = RepairStats::default();
+        stats.count_refusal(&attempt, region.len());
+        assert_eq!(
+            (stats.refused, stats.refused_points),
+            (1, region.len() as u64)
+        );
     }
 
     #[test]
