@@ -6,7 +6,7 @@
 //! not: two sheets of faces a fraction of a spacing apart, spanning a limb or the gap
 //! between two, where the surface should go round. Homer's 50k points had one between the
 //! legs (stop 25: faces 2.5–4 spacings long, the sheets 0.4 apart), camel's had one across a
-//! leg and a tent under the belly, 1.3–1.6 spacings from every point. Their edges are long,
+//! leg and a small tent elsewhere, 1.3–1.6 spacings from every point. Their edges are long,
 //! but so are those around them, and the bridge passes that took them out grew them back.
 //! Found by their faces instead, their regions reach the points beneath them.
 
@@ -92,11 +92,14 @@ mod tests {
         // A tetrahedron whose faces are large against the spacing of its points: a cluster
         // at each corner makes every corner's spacing small, and the centroids lie far from
         // every point.
-        let mut pos: Vec<Point> = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]
-            .into_iter()
-            .chain([[0.0, 0.0, 1.0]])
-            .map(|[x, y, z]| Point::new(x, y, z))
-            .collect();
+        let mut pos: Vec<Point> = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 0.0, 1.0],
+        ]
+        .map(|[x, y, z]| Point::new(x, y, z))
+        .to_vec();
         let corners = pos.clone();
         for c in &corners {
             for k in 0..8 {

@@ -327,7 +327,7 @@ pub(super) fn repair(
     }
     // Last, where the other kinds are done: a web they left, found by its faces and
     // regrown front by front (on camel's 50k points coarse to fine grew the web across a
-    // leg back in every pass, front by front the tent under its belly came out). Run in
+    // leg back in every pass, front by front its other web, a small tent, came out). Run in
     // each of the two orders above, it would double its cost for what one run finds.
     let far = ctx.repair_kind(mesh, oracle, flips, Target::Far, &mut out)?;
     (out.far_before, out.far_after) = far;
