@@ -596,6 +596,13 @@ impl Context<'_> {
                     out.count_refusal(&attempt, wider.len());
                 }
             }
+            // Far faces that grew back face for face are where the sampling is sparse, not a
+            // web: a random sample of a sphere has them, the more the more points (the 1M
+            // sphere: 28, its repair 5.2 → 9.6 s for three such refused passes), and the
+            // faces left are nearer still, so the tier ends there.
+            if target == Target::Far && matches!(attempt, Attempt::Refused { regrew: false }) {
+                break;
+            }
             let kept = match attempt {
                 Attempt::Kept(n, e, before) => {
                     long = long.after(&before, mesh, pos, sampling, target);
