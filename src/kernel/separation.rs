@@ -1,32 +1,39 @@
 //! A float filter in front of the exact contact test. When one triangle's plane has the
 //! corners of the other that are not shared with it strictly on one side, the other meets
 //! that plane only in the shared vertices (or edge), so the two meet nowhere else: the
-//! contact is proper.
+//! contact is proper. Coplanar triangles (flat parts of a model, the caps of a slice stack)
+//! lie in each other's planes, so for them the filter also tries the walls standing on each
+//! edge, square to the triangle: the other triangle strictly beyond one of them is apart
+//! from it but for shared vertices, and two disjoint triangles in one plane always have
+//! such a wall between them (the separating axis theorem in the plane).
 //!
 //! The contact oracle's candidates are faces whose boxes meet a new triangle's box: for the
 //! carcase's needles from v* across the surface thousands of faces, nearly all of them
 //! plainly apart from the needle, and for a local triangle its neighbours, which on a smooth
 //! surface lie on one side of it. Each went through CGAL's triangle tests (filtered
 //! orientations and collinearity tests, over FFI); here one plane per triangle and a few dot
-//! products settle most of them. The filter only ever answers when the signs are certain,
-//! so the exact test keeps the last word on the rest: every decision is unchanged.
+//! products settle most of them. Without the walls every pair of coplanar neighbours went to
+//! CGAL, whose coplanar orientation of four points on one plane is zero and so is decided in
+//! exact arithmetic: a fifth of a run on fandisk's 100 z-slices. The filter only ever answers
+//! when the signs are certain, so the exact test keeps the last word on the rest: every
+//! decision is unchanged.
 
 use crate::geometry::Point;
 use nalgebra::Vector3;
 
 use super::Triangle;
 
-/// A bound, relative to ‖u‖·‖v‖·‖w‖, on the rounding error of the orientation determinant
-/// (u × v) · w computed in doubles from the corner coordinates: the true bound is about
-/// 10 ε (differences, a cross product and a dot product, each rounded once per operation),
-/// this is 450 ε.
+/// A bound, relative to the product of the lengths it is computed from, on the rounding
+/// error of a side test: about 10 ε for the orientation determinant (u × v) · w from the
+/// corner coordinates, about 30 ε for a wall's (two dot products more), this is 450 ε.
 const ROUNDING: f64 = 1e-13;
 
-/// The plane of a triangle known not to be degenerate.
+/// A plane through `origin`, and the scale of its `normal`'s rounding error.
 struct Plane {
     origin: Point,
     normal: Vector3<f64>,
-    /// ‖u‖·‖v‖ of the two edges the normal was crossed from.
+    /// The product of the edge lengths the normal was computed from: ‖u‖·‖v‖ for a
+    /// triangle's plane, ‖e‖²·‖v‖ for a wall.
     scale: f64,
 }
 
@@ -46,6 +53,25 @@ impl Plane {
         })
     }
 
+    /// The wall on the edge from corner `i` to the next of a triangle certainly not
+    /// degenerate: through the edge, square to the triangle, its positive side away from the
+    /// third corner. With e the edge and v the vector to the third corner from the edge's
+    /// start, the normal is e × (e × v) = e (e · v) − v (e · e): exactly zero at both ends of
+    /// the edge and −‖e × v‖² < 0 at the third corner, so the triangle lies on the closed
+    /// negative side and meets the wall in its edge alone, whatever the rounding of the
+    /// computed normal (only the side tests of other points use it, within the bound).
+    fn wall(t: &Triangle, i: usize) -> Plane {
+        let c = &t.corners;
+        let (p, q, r) = (c[i], c[(i + 1) % 3], c[(i + 2) % 3]);
+        let (e, v) = (q - p, r - p);
+        let ee = e.norm_squared();
+        Plane {
+            origin: p,
+            normal: e * e.dot(&v) - v * ee,
+            scale: ee * v.norm(),
+        }
+    }
+
     /// The sign of `p`'s side (1 or -1), or 0 when it is not certain.
     fn side(&self, p: &Point) -> i8 {
         let w = p - self.origin;
@@ -60,39 +86,42 @@ impl Plane {
         }
     }
 
-    /// Whether at least one of `corners` is kept by `keep` and all those lie certainly and
-    /// strictly on one side.
-    fn has_on_one_side(&self, corners: &[Point; 3], keep: [bool; 3]) -> bool {
+    /// The side (1 or -1) on which all of `corners` kept by `keep` lie certainly and
+    /// strictly, or 0 when they do not, or none is kept.
+    fn side_of_all(&self, corners: &[Point; 3], keep: [bool; 3]) -> i8 {
         let mut sides = corners
             .iter()
             .zip(keep)
             .filter(|k| k.1)
             .map(|(p, _)| self.side(p));
-        let Some(first) = sides.next() else {
-            return false;
-        };
-        first != 0 && sides.all(|s| s == first)
+        match sides.next() {
+            Some(first) if sides.all(|s| s == first) => first,
+            _ => 0,
+        }
     }
 }
 
 /// Precomputed for one triangle tested against many.
 pub(super) struct Separation {
     plane: Option<Plane>,
+    /// The walls on the triangle's three edges (`None` when it may be degenerate).
+    walls: Option<[Plane; 3]>,
 }
 
 impl Separation {
     /// The filter for triangle `t`; without effect when `t` may be degenerate (a degenerate
     /// triangle meets everything, by the contact rule, so only the exact test may say so).
     pub(super) fn for_triangle(t: &Triangle) -> Separation {
-        Separation {
-            plane: Plane::of(t),
-        }
+        let plane = Plane::of(t);
+        let walls = plane.as_ref().map(|_| [0, 1, 2].map(|i| Plane::wall(t, i)));
+        Separation { plane, walls }
     }
 
     /// Whether `t` and `f` (mesh triangles: a shared id is a shared position) certainly
-    /// meet at most where they share vertices: neither is degenerate, and one's plane has the
-    /// other's unshared corners strictly on one side. Then, by the contact rule, they do not
-    /// meet improperly. Triangles sharing all three corners are never plainly proper.
+    /// meet at most where they share vertices: neither is degenerate, and one's plane, or
+    /// a wall on one of its edges, has the other's unshared corners strictly on one side
+    /// (beyond the wall). Then, by the contact rule, they do not meet improperly. Triangles
+    /// sharing all three corners are never plainly proper.
     pub(super) fn plainly_proper(&self, t: &Triangle, f: &Triangle) -> bool {
         let Some(tp) = &self.plane else {
             return false;
@@ -101,8 +130,19 @@ impl Separation {
             return false;
         };
         let unshared = |of: &Triangle, with: &Triangle| of.ids.map(|i| !with.ids.contains(&i));
-        tp.has_on_one_side(&f.corners, unshared(f, t))
-            || fp.has_on_one_side(&t.corners, unshared(t, f))
+        let (f_own, t_own) = (unshared(f, t), unshared(t, f));
+        if tp.side_of_all(&f.corners, f_own) != 0 || fp.side_of_all(&t.corners, t_own) != 0 {
+            return true;
+        }
+        // A wall meets its triangle in the edge alone, so the other triangle may share only
+        // that edge's ends with it: the corner opposite the edge must not be shared.
+        let t_walls = self.walls.iter().flatten().enumerate();
+        t_walls
+            .into_iter()
+            .any(|(i, wall)| t_own[(i + 2) % 3] && wall.side_of_all(&f.corners, f_own) == 1)
+            || (0..3).any(|i| {
+                f_own[(i + 2) % 3] && Plane::wall(f, i).side_of_all(&t.corners, t_own) == 1
+            })
     }
 }
 
@@ -153,6 +193,39 @@ mod tests {
     }
 
     #[test]
+    fn coplanar_triangles_apart_are_settled_by_a_wall_and_overlapping_ones_are_not() {
+        let t = tri([p(0., 0., 0.), p(1., 0., 0.), p(0., 1., 0.)], [0, 1, 2]);
+        let s = Separation::for_triangle(&t);
+        // Beyond t's long edge in its plane, alone or sharing that edge or one of its ends.
+        let apart = tri([p(1., 1., 0.), p(2., 1., 0.), p(1., 2., 0.)], [3, 4, 5]);
+        let across = tri([p(1., 0., 0.), p(1., 1., 0.), p(0., 1., 0.)], [1, 3, 2]);
+        let beside = tri([p(1., 0., 0.), p(2., 0., 0.), p(1., 1., 0.)], [1, 3, 4]);
+        for f in [apart, across, beside] {
+            assert!(!exact_meet_improperly(&t, &f));
+            assert!(s.plainly_proper(&t, &f), "{:?}", f.ids);
+            assert!(Separation::for_triangle(&f).plainly_proper(&f, &t));
+        }
+        // Overlapping t, with or without a shared edge: for the exact test.
+        let over = tri([p(0.2, 0.2, 0.), p(2., 0.2, 0.), p(0.2, 2., 0.)], [3, 4, 5]);
+        let folded = tri([p(1., 0., 0.), p(0., 0., 0.), p(0.3, 0.3, 0.)], [1, 0, 3]);
+        for f in [over, folded] {
+            assert!(exact_meet_improperly(&t, &f));
+            assert!(!s.plainly_proper(&t, &f));
+        }
+        // Its other corners beyond the long edge, but sharing the corner opposite it: its
+        // edges from there cross t, and that wall must not count.
+        let round = tri([p(0., 0., 0.), p(1., 1., 0.), p(2., 0.5, 0.)], [0, 3, 4]);
+        assert!(exact_meet_improperly(&t, &round));
+        assert!(!s.plainly_proper(&t, &round));
+        // Beyond the wall by less than the rounding bound: left to the exact test.
+        let hair = tri(
+            [p(0.5 + 1e-15, 0.5, 0.), p(2., 1., 0.), p(1., 2., 0.)],
+            [3, 4, 5],
+        );
+        assert!(!s.plainly_proper(&t, &hair));
+    }
+
+    #[test]
     fn degenerate_triangles_are_never_settled() {
         let t = tri([p(0., 0., 0.), p(1., 0., 0.), p(0., 1., 0.)], [0, 1, 2]);
         let line = tri([p(0., 0., 5.), p(1., 1., 5.), p(2., 2., 5.)], [3, 4, 5]);
@@ -184,11 +257,19 @@ mod tests {
             share in 0usize..3,
             offset in prop_oneof![Just(0.0), -1e-9..1e-9f64, -2.0..2.0f64],
             centroid in prop_oneof![Just(None), (-2i32..=2).prop_map(Some)],
+            flat in any::<bool>(),
         ) {
+            // Both triangles on one plane (exactly, for integer coordinates): the walls'
+            // cases, and CGAL's coplanar ones.
+            let (mut t, mut f) = (t, f);
+            if flat {
+                for c in t.iter_mut().chain(f.iter_mut()) {
+                    c.z = -(c.x + c.y);
+                }
+            }
             let t = tri(t, [0, 1, 2]);
             // A corner at t's centroid as rounded, a few ulps off: the plane's sign there is
             // rounding noise, which only the bound keeps from deciding.
-            let mut f = f;
             if let Some(ulps) = centroid {
                 let [a, b, c] = t.corners;
                 let m = Point::from((a.coords + b.coords + c.coords) / 3.0);
