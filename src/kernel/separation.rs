@@ -14,7 +14,7 @@
 //! orientations and collinearity tests, over FFI); here one plane per triangle and a few dot
 //! products settle most of them. Without the walls every pair of coplanar neighbours went to
 //! CGAL, whose coplanar orientation of four points on one plane is zero and so is decided in
-//! exact arithmetic: a fifth of a run on fandisk's 100 z-slices. The filter only ever answers
+//! exact arithmetic: about a third of a run on fandisk's 100 z-slices. The filter only ever answers
 //! when the signs are certain, so the exact test keeps the last word on the rest: every
 //! decision is unchanged.
 
@@ -86,35 +86,45 @@ impl Plane {
         }
     }
 
-    /// The side (1 or -1) on which all of `corners` kept by `keep` lie certainly and
-    /// strictly, or 0 when they do not, or none is kept.
-    fn side_of_all(&self, corners: &[Point; 3], keep: [bool; 3]) -> i8 {
-        let mut sides = corners
-            .iter()
-            .zip(keep)
-            .filter(|k| k.1)
-            .map(|(p, _)| self.side(p));
-        match sides.next() {
-            Some(first) if sides.all(|s| s == first) => first,
-            _ => 0,
+    /// Where `corners` kept by `keep` lie: all certainly and strictly on one side, on both,
+    /// or (some of them, or when none is kept) unsure.
+    fn sides_of(&self, corners: &[Point; 3], keep: [bool; 3]) -> Sides {
+        let mut out = Sides::Unsure;
+        for (p, _) in corners.iter().zip(keep).filter(|k| k.1) {
+            out = match (self.side(p), out) {
+                (0, _) => return Sides::Unsure,
+                (s, Sides::Unsure) => Sides::One(s),
+                (s, Sides::One(first)) if s != first => Sides::Both,
+                (_, kept) => kept,
+            };
         }
+        out
     }
+}
+
+/// Where the corners of one triangle lie about another's plane.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Sides {
+    /// All on this side (1 or -1).
+    One(i8),
+    /// On both sides, each certainly.
+    Both,
+    /// Too near the plane for the sign to be certain.
+    Unsure,
 }
 
 /// Precomputed for one triangle tested against many.
 pub(super) struct Separation {
     plane: Option<Plane>,
-    /// The walls on the triangle's three edges (`None` when it may be degenerate).
-    walls: Option<[Plane; 3]>,
 }
 
 impl Separation {
     /// The filter for triangle `t`; without effect when `t` may be degenerate (a degenerate
     /// triangle meets everything, by the contact rule, so only the exact test may say so).
     pub(super) fn for_triangle(t: &Triangle) -> Separation {
-        let plane = Plane::of(t);
-        let walls = plane.as_ref().map(|_| [0, 1, 2].map(|i| Plane::wall(t, i)));
-        Separation { plane, walls }
+        Separation {
+            plane: Plane::of(t),
+        }
     }
 
     /// Whether `t` and `f` (mesh triangles: a shared id is a shared position) certainly
@@ -131,19 +141,36 @@ impl Separation {
         };
         let unshared = |of: &Triangle, with: &Triangle| of.ids.map(|i| !with.ids.contains(&i));
         let (f_own, t_own) = (unshared(f, t), unshared(t, f));
-        if tp.side_of_all(&f.corners, f_own) != 0 || fp.side_of_all(&t.corners, t_own) != 0 {
+        let f_about_t = tp.sides_of(&f.corners, f_own);
+        if matches!(f_about_t, Sides::One(_)) {
             return true;
         }
-        // A wall meets its triangle in the edge alone, so the other triangle may share only
-        // that edge's ends with it: the corner opposite the edge must not be shared.
-        let t_walls = self.walls.iter().flatten().enumerate();
-        t_walls
-            .into_iter()
-            .any(|(i, wall)| t_own[(i + 2) % 3] && wall.side_of_all(&f.corners, f_own) == 1)
-            || (0..3).any(|i| {
-                f_own[(i + 2) % 3] && Plane::wall(f, i).side_of_all(&t.corners, t_own) == 1
-            })
+        let t_about_f = fp.sides_of(&t.corners, t_own);
+        if matches!(t_about_f, Sides::One(_)) {
+            return true;
+        }
+        // Walls only where a corner is about on the other's plane: coplanar pairs, whose
+        // exact test is slow. Pairs across each other's planes go to CGAL at once: its
+        // float filter settles them.
+        if f_about_t != Sides::Unsure && t_about_f != Sides::Unsure {
+            return false;
+        }
+        apart_by_a_wall(t, t_own, f, f_own)
     }
+}
+
+/// Whether a wall on an edge of `t` or `f` has the other's unshared corners (`own` says
+/// which are a triangle's own) strictly beyond it. A wall meets its triangle in the edge
+/// alone, so the other triangle may share only that edge's ends with it: the corner
+/// opposite the edge must be its own. Kept out of line: few pairs get this far.
+#[inline(never)]
+fn apart_by_a_wall(t: &Triangle, t_own: [bool; 3], f: &Triangle, f_own: [bool; 3]) -> bool {
+    let beyond = |of: &Triangle, own: [bool; 3], other: &Triangle, others: [bool; 3]| {
+        (0..3).any(|i| {
+            own[(i + 2) % 3] && Plane::wall(of, i).sides_of(&other.corners, others) == Sides::One(1)
+        })
+    };
+    beyond(t, t_own, f, f_own) || beyond(f, f_own, t, t_own)
 }
 
 #[cfg(test)]

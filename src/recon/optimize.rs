@@ -24,7 +24,6 @@ use rayon::prelude::*;
 use crate::geometry::criteria::{DeltaMemo, FlipCriterion};
 use crate::geometry::morton::space_order;
 use crate::geometry::Point;
-use crate::kernel::{first_improper_contact, Triangle};
 use crate::mesh::{HalfEdgeId, Mesh};
 
 use super::oracle::ContactOracle;
@@ -111,25 +110,7 @@ fn legal_in_overlay(mesh: &Mesh, pos: &[Point], oracle: &ContactOracle, h: HalfE
     oracle.is_free_in_overlay(pos, t1, &old) && oracle.is_free_in_overlay(pos, t2, &old)
 }
 
-/// Whether a triangle of the flip of `h` meets one of the four faces about the quad it
-/// flips in improperly (exact): the fold of a flip across a reflex corner of a flat quad,
-/// the usual reason a flip there is illegal, found without a search of the mesh. Taking a
-/// vertex out tries its spokes until one flips, and on fandisk's 100 z-slices (flat sides)
-/// three in four tries were illegal, each a search of the snapshot and the overlay.
-fn folds_locally(mesh: &Mesh, pos: &[Point], h: HalfEdgeId) -> bool {
-    let (t1, t2) = mesh.flip_result(h);
-    let t = mesh.twin(h);
-    let about: Vec<Triangle> = [mesh.next(h), mesh.prev(h), mesh.next(t), mesh.prev(t)]
-        .into_iter()
-        .map(|e| Triangle::from_ids(pos, mesh.face(mesh.face_of(mesh.twin(e)))))
-        .collect();
-    [t1, t2]
-        .into_iter()
-        .any(|t| first_improper_contact(&Triangle::from_ids(pos, t), &about).is_some())
-}
-
-/// Whether flipping the edge of `h` keeps the mesh embedded (exact: the faces about it,
-/// then the snapshot and the overlay).
+/// Whether flipping the edge of `h` keeps the mesh embedded (exact, snapshot and overlay).
 pub(super) fn flip_is_legal(
     mesh: &Mesh,
     pos: &[Point],
@@ -137,7 +118,6 @@ pub(super) fn flip_is_legal(
     h: HalfEdgeId,
 ) -> bool {
     mesh.can_flip(h)
-        && !folds_locally(mesh, pos, h)
         && legal_in_snapshot(mesh, pos, oracle, h)
         && legal_in_overlay(mesh, pos, oracle, h)
 }
@@ -556,8 +536,6 @@ mod tests {
     use super::*;
     use crate::geometry::criteria::test_support::bumpy_mesh;
     use crate::geometry::criteria::{AngleBetweenNormals, MeanCurvature, TightCurvature};
-    use rand::{Rng, SeedableRng};
-    use rand_chacha::ChaCha8Rng;
 
     /// The plain search: every sequence, fresh deltas, no memo, no bound.
     fn reference(
@@ -592,45 +570,6 @@ mod tests {
             mesh.unflip(&undo);
         }
         path.pop();
-    }
-
-    #[test]
-    fn a_flip_that_folds_locally_is_one_the_oracle_refuses() {
-        // Flat faces, exactly (axis-aligned) and to rounding (tilted): the quads across grid
-        // lines have three corners on a line, those across diagonals are squares.
-        let straight = crate::data::cube_grid(1.0, 3);
-        let mut tilted = straight.clone();
-        tilted
-            .vertices
-            .iter_mut()
-            .for_each(|p| *p = crate::data::tilt(*p));
-        for cube in [straight, tilted] {
-            let mut mesh = Mesh::from_faces(cube.vertices.len(), &cube.faces).unwrap();
-            let pos = &cube.vertices;
-            // Legal flips at random skew the squares into quads with reflex corners.
-            let mut rng = ChaCha8Rng::seed_from_u64(3);
-            let mut oracle = ContactOracle::new(&mesh, pos).unwrap();
-            for _ in 0..400 {
-                let h = rng.gen_range(0..mesh.n_halfedges() as u32);
-                if flip_is_legal(&mesh, pos, &oracle, h) {
-                    let h = mesh.flip(h).unwrap();
-                    oracle.touch(&mesh, pos, mesh.face_of(h));
-                    oracle.touch(&mesh, pos, mesh.face_of(mesh.twin(h)));
-                }
-            }
-            let (mut folds, mut legal) = (0, 0);
-            for h in mesh.edges().filter(|&h| mesh.can_flip(h)) {
-                let by_oracle = legal_in_snapshot(&mesh, pos, &oracle, h)
-                    && legal_in_overlay(&mesh, pos, &oracle, h);
-                if folds_locally(&mesh, pos, h) {
-                    assert!(!by_oracle, "edge {h}");
-                    folds += 1;
-                }
-                legal += usize::from(by_oracle);
-                assert_eq!(flip_is_legal(&mesh, pos, &oracle, h), by_oracle);
-            }
-            assert!(folds > 20 && legal > 20, "{folds} folds, {legal} legal");
-        }
     }
 
     #[test]
