@@ -21,6 +21,13 @@ struct CellsOut;
 // predicates.cpp ---------------------------------------------------------------------------
 int32_t orient3d(const P3& a, const P3& b, const P3& c, const P3& d);
 bool collinear3(const P3& a, const P3& b, const P3& c);
+// The flip of the diagonal ab of the quadrilateral a c b d, when the four lie in one plane and
+// c, d on either side of ab: 1 when it is strictly convex, -1 when a and b lie on one side
+// of cd; otherwise (off a plane, or a degenerate case) 0.
+int32_t flip_in_plane(const P3& a, const P3& b, const P3& c, const P3& d);
+// The split of the triangle a b c at p, in its plane: 1 when p is strictly inside it, -1 when
+// it is strictly beyond the line of an edge; otherwise (off the plane, or on a line) 0.
+int32_t split_in_plane(const P3& a, const P3& b, const P3& c, const P3& p);
 bool segment_meets_triangle(const P3& a, const P3& b, const Tri& t);
 bool triangles_meet_improperly(const Tri& t, const Tri& f);
 int64_t first_improper_contact(const Tri& t, rust::Slice<const Tri> candidates);

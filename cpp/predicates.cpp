@@ -109,6 +109,41 @@ bool collinear3(const P3& a, const P3& b, const P3& c) {
   return CGAL::collinear(pt(a), pt(b), pt(c));
 }
 
+int32_t flip_in_plane(const P3& a, const P3& b, const P3& c, const P3& d) {
+  const Point pa = pt(a), pb = pt(b), pc = pt(c), pd = pt(d);
+  // The orientation is filtered: off a plane it is decided in floats, and nothing more is
+  // computed. coplanar_orientation needs its first three points off one line.
+  if (CGAL::orientation(pa, pb, pc, pd) != CGAL::COPLANAR || CGAL::collinear(pa, pb, pc) ||
+      CGAL::collinear(pc, pd, pa) || CGAL::coplanar_orientation(pa, pb, pc, pd) != CGAL::NEGATIVE) {
+    return 0;
+  }
+  switch (CGAL::coplanar_orientation(pc, pd, pa, pb)) {
+    case CGAL::NEGATIVE:
+      return 1;
+    case CGAL::POSITIVE:
+      return -1;
+    default:
+      return 0;
+  }
+}
+
+int32_t split_in_plane(const P3& a, const P3& b, const P3& c, const P3& p) {
+  const Point pa = pt(a), pb = pt(b), pc = pt(c), pp = pt(p);
+  if (CGAL::orientation(pa, pb, pc, pp) != CGAL::COPLANAR || CGAL::collinear(pa, pb, pc)) {
+    return 0;
+  }
+  const std::array<CGAL::Orientation, 3> side = {CGAL::coplanar_orientation(pa, pb, pc, pp),
+                                                 CGAL::coplanar_orientation(pb, pc, pa, pp),
+                                                 CGAL::coplanar_orientation(pc, pa, pb, pp)};
+  for (auto o : side) {
+    if (o == CGAL::NEGATIVE) return -1;
+  }
+  for (auto o : side) {
+    if (o != CGAL::POSITIVE) return 0;
+  }
+  return 1;
+}
+
 bool segment_meets_triangle(const P3& a, const P3& b, const Tri& t) {
   return CGAL::do_intersect(Segment(pt(a), pt(b)), Triangle(pt(t.a), pt(t.b), pt(t.c)));
 }

@@ -9,6 +9,7 @@ mod ffi;
 mod index;
 mod openmesh;
 mod predicates;
+mod retiling;
 mod separation;
 
 pub use allocator::return_freed_memory;
@@ -20,6 +21,7 @@ pub use predicates::{
     collinear, first_improper_contact, orientation, segment_meets_triangle,
     triangles_meet_improperly, Orientation, Triangle,
 };
+pub use retiling::{flip_in_plane, split_in_plane, InPlane};
 
 /// What can go wrong inside the C++ kernel, with CGAL's/Embree's/OpenMesh's own message.
 #[derive(Debug, thiserror::Error)]

@@ -24,6 +24,7 @@ use rayon::prelude::*;
 use crate::geometry::criteria::{DeltaMemo, FlipCriterion};
 use crate::geometry::morton::space_order;
 use crate::geometry::Point;
+use crate::kernel::{flip_in_plane, InPlane};
 use crate::mesh::{HalfEdgeId, Mesh};
 
 use super::oracle::ContactOracle;
@@ -110,16 +111,26 @@ fn legal_in_overlay(mesh: &Mesh, pos: &[Point], oracle: &ContactOracle, h: HalfE
     oracle.is_free_in_overlay(pos, t1, &old) && oracle.is_free_in_overlay(pos, t2, &old)
 }
 
-/// Whether flipping the edge of `h` keeps the mesh embedded (exact, snapshot and overlay).
+/// Whether flipping the edge of `h` keeps the mesh embedded (exact: inside a plane without a
+/// search, [`flip_in_plane`]; else snapshot and overlay).
 pub(super) fn flip_is_legal(
     mesh: &Mesh,
     pos: &[Point],
     oracle: &ContactOracle,
     h: HalfEdgeId,
 ) -> bool {
-    mesh.can_flip(h)
-        && legal_in_snapshot(mesh, pos, oracle, h)
-        && legal_in_overlay(mesh, pos, oracle, h)
+    if !mesh.can_flip(h) {
+        return false;
+    }
+    let p = |v: u32| &pos[v as usize];
+    let (c, d) = (mesh.opposite(h), mesh.opposite(mesh.twin(h)));
+    match flip_in_plane(p(mesh.origin(h)), p(mesh.target(h)), p(c), p(d)) {
+        InPlane::Retiles => true,
+        InPlane::Folds => false,
+        InPlane::Neither => {
+            legal_in_snapshot(mesh, pos, oracle, h) && legal_in_overlay(mesh, pos, oracle, h)
+        }
+    }
 }
 
 fn edge_key(mesh: &Mesh, h: HalfEdgeId) -> (u32, u32) {
@@ -535,6 +546,25 @@ impl Search<'_> {
 mod tests {
     use super::*;
     use crate::geometry::criteria::test_support::bumpy_mesh;
+
+    #[test]
+    fn flips_in_a_plane_are_decided_as_the_search_decides_them() {
+        let (mesh, pos) = super::super::visibility::tests::wobbly_cube();
+        let oracle = ContactOracle::new(&mesh, &pos).unwrap();
+        let mut seen = [0; 3];
+        for h in mesh.edges().collect::<Vec<_>>() {
+            let p = |v: u32| &pos[v as usize];
+            let (c, d) = (mesh.opposite(h), mesh.opposite(mesh.twin(h)));
+            let verdict = flip_in_plane(p(mesh.origin(h)), p(mesh.target(h)), p(c), p(d));
+            let searched = mesh.can_flip(h)
+                && legal_in_snapshot(&mesh, &pos, &oracle, h)
+                && legal_in_overlay(&mesh, &pos, &oracle, h);
+            assert_eq!(flip_is_legal(&mesh, &pos, &oracle, h), searched, "edge {h}");
+            seen[verdict as usize] += 1;
+        }
+        // Convex and reflex flat quadrilaterals, and edges off a plane (the creases).
+        assert!(seen.iter().all(|&k| k > 0), "{seen:?}");
+    }
     use crate::geometry::criteria::{AngleBetweenNormals, MeanCurvature, TightCurvature};
 
     /// The plain search: every sequence, fresh deltas, no memo, no bound.

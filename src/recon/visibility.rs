@@ -10,7 +10,7 @@
 
 use crate::eval::closest_point_on_triangle;
 use crate::geometry::Point;
-use crate::kernel::{collinear, first_improper_contact, Triangle};
+use crate::kernel::{collinear, first_improper_contact, split_in_plane, InPlane, Triangle};
 use crate::mesh::{FaceId, HalfEdgeId, Mesh};
 
 use super::oracle::{Blocker, ContactOracle};
@@ -107,12 +107,29 @@ fn acute(p: &Point, q: &Point, r: &Point) -> bool {
     (q - p).dot(&(r - p)) > 0.0 && (p - q).dot(&(r - q)) > 0.0 && (p - r).dot(&(q - r)) > 0.0
 }
 
-/// The edge of face `f` that `p` lies on strictly inside, if any (exact collinearity).
+/// The edge of face `f` that `p` lies on strictly inside, if any (exact: on the line by
+/// CGAL, and between the ends by comparing one coordinate, which on the line orders points
+/// as the line does, along an axis the edge is not square to).
 fn edge_containing(mesh: &Mesh, pos: &[Point], f: FaceId, p: &Point) -> Option<HalfEdgeId> {
     (3 * f..3 * f + 3).find(|&h| {
         let (u, v) = (&pos[mesh.origin(h) as usize], &pos[mesh.target(h) as usize]);
-        collinear(u, v, p) && (p - u).dot(&(v - u)) > 0.0 && (p - v).dot(&(u - v)) > 0.0
+        let k = (v - u).iamax();
+        let between = (u[k] < p[k] && p[k] < v[k]) || (v[k] < p[k] && p[k] < u[k]);
+        between && collinear(u, v, p)
     })
+}
+
+/// What `site` does if it lies in one plane ([`split_in_plane`]): every edge site tiles its
+/// two faces again, so it is free without a search; a face site in its face's plane either
+/// does that too or folds.
+fn in_plane(mesh: &Mesh, pos: &[Point], site: Site, p: u32) -> InPlane {
+    match site {
+        Site::Edge(_) => InPlane::Retiles,
+        Site::Face(f) => {
+            let [a, b, c] = mesh.face(f).map(|v| &pos[v as usize]);
+            split_in_plane(a, b, c, &pos[p as usize])
+        }
+    }
 }
 
 /// Whether inserting point `p` at `site` keeps the mesh embedded (exact).
@@ -123,8 +140,14 @@ pub fn site_is_free(
     site: Site,
     p: u32,
 ) -> bool {
-    let (tris, removed) = site_triangles(mesh, site, p);
-    tris.iter().all(|&t| oracle.is_free(pos, t, &removed))
+    match in_plane(mesh, pos, site, p) {
+        InPlane::Retiles => true,
+        InPlane::Folds => false,
+        InPlane::Neither => {
+            let (tris, removed) = site_triangles(mesh, site, p);
+            tris.iter().all(|&t| oracle.is_free(pos, t, &removed))
+        }
+    }
 }
 
 /// The placement of point `p` into face `f` if its kind is no worse than `max_kind`,
@@ -223,6 +246,11 @@ impl<'a> SiteSearch<'a> {
 
     /// [`site_is_free`], remembered blockers first.
     fn is_free(&mut self, site: Site) -> bool {
+        match in_plane(self.mesh, self.pos, site, self.p) {
+            InPlane::Retiles => return true,
+            InPlane::Folds => return false,
+            InPlane::Neither => {}
+        }
         let (tris, removed) = site_triangles(self.mesh, site, self.p);
         let known: Vec<Triangle> = self
             .blockers
@@ -264,9 +292,67 @@ pub fn best_among(
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
+    use crate::data::cube_grid;
     use crate::geometry::criteria::test_support::bumpy_mesh;
+
+    /// The points of a 6 × 6 × 6 cube of unit cells, each face's inner grid points moved
+    /// within the face by up to an eighth (dyadic steps, so every point lies exactly in its
+    /// face's plane), as the thesis' single start meshes them: flat regions of slivers, with
+    /// convex and reflex quadrilaterals, and creases between them.
+    pub(in crate::recon) fn wobbly_cube() -> (Mesh, Vec<Point>) {
+        let cube = cube_grid(6.0, 6);
+        let mut pos = cube.vertices.clone();
+        for (i, p) in pos.iter_mut().enumerate() {
+            let on_face: Vec<usize> = (0..3).filter(|&k| p[k].abs() < 3.0).collect();
+            if on_face.len() == 2 {
+                for (j, &k) in on_face.iter().enumerate() {
+                    let step = ((i * 7 + j * 3) % 5) as f64 - 2.0;
+                    p[k] += step / 16.0;
+                }
+            }
+        }
+        let opts = crate::recon::ReconOptions {
+            starts: crate::recon::Starts::Count(1),
+            repair: false,
+            ..Default::default()
+        };
+        let out = crate::recon::reconstruct(&pos, &opts, &crate::recon::Silent).unwrap();
+        let mesh = Mesh::from_faces(out.mesh.vertices.len(), &out.mesh.faces).unwrap();
+        (mesh, out.mesh.vertices)
+    }
+
+    #[test]
+    fn sites_in_a_plane_are_decided_as_the_search_decides_them() {
+        let (mesh, mut pos) = wobbly_cube();
+        let p = pos.len() as u32;
+        pos.push(Point::origin());
+        let oracle = ContactOracle::new(&mesh, &pos).unwrap();
+        let mut seen = [0; 3];
+        // Points of the plane z = 3, on the face and beyond it, some on its edges.
+        for i in 0..40 {
+            let t = f64::from(i);
+            let (x, y) = ((t * 0.37).sin() * 4.0, (t * 0.61).cos() * 4.0);
+            let snap = |v: f64| (v * 8.0).round() / 8.0;
+            pos[p as usize] = Point::new(snap(x), snap(y), 3.0);
+            for f in 0..mesh.n_faces() as u32 {
+                let Some(c) = placement(&mesh, &pos, f, p, 3) else {
+                    continue;
+                };
+                let verdict = in_plane(&mesh, &pos, c.site, p);
+                let (tris, removed) = site_triangles(&mesh, c.site, p);
+                let searched = tris.iter().all(|&t| oracle.is_free(&pos, t, &removed));
+                match verdict {
+                    InPlane::Retiles => assert!(searched, "point {i} face {f}"),
+                    InPlane::Folds => assert!(!searched, "point {i} face {f}"),
+                    InPlane::Neither => {}
+                }
+                seen[verdict as usize] += 1;
+            }
+        }
+        assert!(seen.iter().all(|&k| k > 0), "{seen:?}");
+    }
 
     /// The best free site by trying every face, as the search did before it stopped early.
     fn best_by_trying_all(
