@@ -15,7 +15,8 @@
 //!
 //! - the flip of an edge a b whose quadrilateral a c b d lies in one plane and is strictly
 //!   convex: the new diagonal c d runs inside it;
-//! - the split of a face a b c at a point strictly inside it, in its plane;
+//! - the split of a face a b c at a point strictly inside it, in its plane (and the
+//!   removal of such a point of degree 3, the reverse);
 //! - the split of an edge at a point strictly inside it (exactly on its line): each of the
 //!   edge's two faces is cut in two within itself, whatever the angle between them, so it
 //!   needs no test at all.

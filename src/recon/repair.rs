@@ -32,7 +32,7 @@
 //! to each endpoint's distance to its 8th nearest point, which adapts to varying density.
 
 use crate::geometry::Point;
-use crate::kernel::collinear;
+use crate::kernel::{collinear, split_in_plane, InPlane};
 use crate::mesh::{HalfEdgeId, Mesh, VertexId};
 
 use super::completion::complete;
@@ -152,7 +152,13 @@ fn take_out(mesh: &mut Mesh, pos: &[Point], oracle: &mut ContactOracle, v: Verte
     let star: Vec<u32> = mesh.star_faces(v).collect();
     let link: Vec<VertexId> = mesh.link(v).collect();
     let [a, b, c] = [0, 1, 2].map(|i| pos[link[i] as usize]);
-    if collinear(&a, &b, &c) || !oracle.is_free(pos, [link[0], link[1], link[2]], &star) {
+    // The face a b c covers the three about `v` exactly when `v` lies inside it in its plane
+    // (the reverse of a split that retiles, [`split_in_plane`]).
+    let free = || {
+        split_in_plane(&a, &b, &c, &pos[v as usize]) == InPlane::Retiles
+            || oracle.is_free(pos, [link[0], link[1], link[2]], &star)
+    };
+    if collinear(&a, &b, &c) || !free() {
         return false;
     }
     let Ok(r) = mesh.remove_vertex(v) else {
