@@ -125,10 +125,30 @@ pub(super) enum Target {
     Far,
 }
 
-/// Whether none of `v`'s mesh neighbours is among its `SPACING_NEIGHBOUR` nearest points.
-pub(super) fn is_stray(mesh: &Mesh, sampling: &Sampling, v: VertexId) -> bool {
+/// Whether none of `v`'s mesh neighbours is among its `SPACING_NEIGHBOUR` nearest points,
+/// and its faces and those points are not all in one plane.
+///
+/// In a region flat to rounding every triangulation is as close to the points, so a point
+/// whose star lies flat among its neighbours is where it belongs however it is joined: on a
+/// cube's 31 × 31 face grids the carcase's slivers made 6,594 stray-point edges and five
+/// refused passes, 17 s of a 30 s reconstruction, around an exact mesh.
+pub(super) fn is_stray(mesh: &Mesh, pos: &[Point], sampling: &Sampling, v: VertexId) -> bool {
     let near = sampling.near(v);
-    !mesh.outgoing(v).any(|h| near.contains(&mesh.target(h)))
+    !mesh.outgoing(v).any(|h| near.contains(&mesh.target(h))) && !lies_flat(mesh, pos, near, v)
+}
+
+/// Whether `v`'s faces and the points `near` all lie in one plane, to rounding.
+fn lies_flat(mesh: &Mesh, pos: &[Point], near: &[u32], v: VertexId) -> bool {
+    let p = pos[v as usize];
+    mesh.star_faces(v).all(|f| {
+        let [a, b, c] = mesh.face(f).map(|w| pos[w as usize]);
+        let n = (b - a).cross(&(c - a));
+        let size = (b - a).norm().max((c - a).norm()).max((c - b).norm());
+        near.iter().all(|&w| {
+            let d = pos[w as usize] - p;
+            (d.dot(&n)).abs() <= FLAT * (d.norm() + size) * n.norm()
+        })
+    })
 }
 
 /// The long edges of one kind, and for hanging pieces the pieces they hang on.
@@ -233,7 +253,7 @@ fn excess(
             .collect()
     };
     let hit = match target {
-        Target::Stray => is_stray(mesh, sampling, a) || is_stray(mesh, sampling, b),
+        Target::Stray => is_stray(mesh, pos, sampling, a) || is_stray(mesh, pos, sampling, b),
         Target::Membrane => {
             let planes = [h, mesh.twin(h)].map(|g| {
                 let [p, q, r] = mesh.face(mesh.face_of(g)).map(|v| pos[v as usize]);
@@ -362,6 +382,50 @@ pub(super) mod tests {
         assert!(!pillow(0.0));
         // c off the plane of A B C: the diagonal spans over it.
         assert!(pillow(0.05));
+    }
+
+    #[test]
+    fn a_point_lying_flat_among_its_neighbours_is_not_stray() {
+        // A cube's 13 × 13 face grids, meshed by the plain method: the carcase leaves
+        // slivers on the faces, whose points are joined to none of their nearest.
+        let grid = crate::data::cube_grid(1.0, 12).vertices;
+        let plain = ReconOptions {
+            starts: crate::recon::Starts::Count(1),
+            repair: false,
+            ..ReconOptions::default()
+        };
+        let r = reconstruct(&grid, &plain, &Silent).unwrap();
+        let (mesh, pos) = (
+            Mesh::from_faces(r.mesh.vertices.len(), &r.mesh.faces).unwrap(),
+            r.mesh.vertices,
+        );
+        let sampling = Sampling::over(&pos);
+        // Exactly: every coordinate is k/12 - 1/2, so a face's plane is one coordinate at
+        // ±1/2 shared by its corners and by the point's nearest.
+        let on_one_face = |v: VertexId| {
+            let at: Vec<VertexId> = mesh.star_faces(v).flat_map(|f| mesh.face(f)).collect();
+            let near = sampling.near(v);
+            (0..3).any(|k| {
+                let side = pos[v as usize][k];
+                side.abs() == 0.5
+                    && at.iter().all(|&w| pos[w as usize][k] == side)
+                    && near.iter().all(|&w| pos[w as usize][k] == side)
+            })
+        };
+        let (mut flat, mut other) = (0, 0);
+        for v in 0..pos.len() as u32 {
+            let near = sampling.near(v);
+            if mesh.outgoing(v).any(|h| near.contains(&mesh.target(h))) {
+                assert!(!is_stray(&mesh, &pos, &sampling, v));
+            } else if on_one_face(v) {
+                flat += 1;
+                assert!(!is_stray(&mesh, &pos, &sampling, v), "{v}");
+            } else {
+                other += 1;
+                assert!(is_stray(&mesh, &pos, &sampling, v), "{v}");
+            }
+        }
+        assert!(flat > 0, "{flat} flat, {other} other unjoined points");
     }
 
     /// The plain method's mesh (one start, no repair) of `n` random points on a blob: it

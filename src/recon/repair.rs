@@ -487,7 +487,7 @@ impl Context<'_> {
                 // cannot come out alone, its mesh neighbours come out first: `pass`).
                 Target::Stray => [u, v]
                     .into_iter()
-                    .filter(|&w| is_stray(mesh, sampling, w))
+                    .filter(|&w| is_stray(mesh, pos, sampling, w))
                     .collect(),
             };
             let had = out.len();
@@ -935,7 +935,7 @@ mod tests {
         let mesh = Mesh::from_faces(pos.len(), &faces).unwrap();
         let sampling = Sampling::over(&pos);
         let stray: Vec<u32> = (0..pos.len() as u32)
-            .filter(|&v| is_stray(&mesh, &sampling, v))
+            .filter(|&v| is_stray(&mesh, &pos, &sampling, v))
             .collect();
         assert_eq!(stray, [p]);
         let long = Long::find(&mesh, &pos, &sampling, Target::Stray);
@@ -965,7 +965,7 @@ mod tests {
         let (n, out) = coarse_to_fine_pass(&mut mesh, &pos, (&region, true), ctx.settings);
         assert_eq!((n, out), (Some(1), vec![p]));
         mesh.check().unwrap();
-        assert!(!is_stray(&mesh, &sampling, p));
+        assert!(!is_stray(&mesh, &pos, &sampling, p));
     }
 
     /// Largest and mean distance from the face centroids of `mesh` to `truth`.
