@@ -28,6 +28,9 @@ int32_t flip_in_plane(const P3& a, const P3& b, const P3& c, const P3& d);
 // The split of the triangle a b c at p, in its plane: 1 when p is strictly inside it, -1 when
 // it is strictly beyond the line of an edge; otherwise (off the plane, or on a line) 0.
 int32_t split_in_plane(const P3& a, const P3& b, const P3& c, const P3& p);
+// Whether the edge a b, its faces' opposite corners c and d, is a strictly convex flat
+// quadrilateral's diagonal with d strictly inside the circle through a, b, c.
+bool flat_flip_is_lawson(const P3& a, const P3& b, const P3& c, const P3& d);
 bool segment_meets_triangle(const P3& a, const P3& b, const Tri& t);
 bool triangles_meet_improperly(const Tri& t, const Tri& f);
 int64_t first_improper_contact(const Tri& t, rust::Slice<const Tri> candidates);

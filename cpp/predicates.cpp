@@ -144,6 +144,12 @@ int32_t split_in_plane(const P3& a, const P3& b, const P3& c, const P3& p) {
   return 1;
 }
 
+bool flat_flip_is_lawson(const P3& a, const P3& b, const P3& c, const P3& d) {
+  // flip_in_plane has checked that a, b, c are off one line, which the circle needs.
+  return flip_in_plane(a, b, c, d) == 1 &&
+         CGAL::coplanar_side_of_bounded_circle(pt(a), pt(b), pt(c), pt(d)) == CGAL::ON_BOUNDED_SIDE;
+}
+
 bool segment_meets_triangle(const P3& a, const P3& b, const Tri& t) {
   return CGAL::do_intersect(Segment(pt(a), pt(b)), Triangle(pt(t.a), pt(t.b), pt(t.c)));
 }

@@ -139,7 +139,7 @@ pub fn run(args: &ReconstructArgs) -> Result<()> {
         "mesh": facts.json(),
         "criterion": opts.criterion,
         "energy_before": r.energy_before, "energy_after": r.energy_after,
-        "flips": r.flips, "repair": r.repair, "stages": r.stages,
+        "flips": r.flips, "flat_flips": r.flat_flips, "repair": r.repair, "stages": r.stages,
         "starts": r.starts, "kept_start": r.kept_start,
         "seconds": seconds, "peak_memory_bytes": super::peak_memory(),
     });
@@ -167,12 +167,13 @@ pub fn run(args: &ReconstructArgs) -> Result<()> {
             yes(facts.topo.is_closed_genus0_manifold())
         );
         println!(
-            "energy ({:>5})      {:.6} before optimisation, {:.6} after ({} flips in {} rounds)",
+            "energy ({:>5})      {:.6} before optimisation, {:.6} after ({} flips in {} rounds; {} more inside planes, making flat regions Delaunay)",
             args.recon.flips.criterion_name(),
             r.energy_before,
             r.energy_after,
             r.flips.applied,
-            r.flips.rounds
+            r.flips.rounds,
+            r.flat_flips
         );
         if opts.repair {
             println!(

@@ -56,6 +56,7 @@ pub(crate) mod bridge {
         fn collinear3(a: &P3, b: &P3, c: &P3) -> bool;
         fn flip_in_plane(a: &P3, b: &P3, c: &P3, d: &P3) -> i32;
         fn split_in_plane(a: &P3, b: &P3, c: &P3, p: &P3) -> i32;
+        fn flat_flip_is_lawson(a: &P3, b: &P3, c: &P3, d: &P3) -> bool;
         fn segment_meets_triangle(a: &P3, b: &P3, t: &Tri) -> Result<bool>;
         fn triangles_meet_improperly(t: &Tri, f: &Tri) -> Result<bool>;
         fn first_improper_contact(t: &Tri, candidates: &[Tri]) -> Result<i64>;

@@ -21,7 +21,7 @@ pub use predicates::{
     collinear, first_improper_contact, orientation, segment_meets_triangle,
     triangles_meet_improperly, Orientation, Triangle,
 };
-pub use retiling::{flip_in_plane, split_in_plane, InPlane};
+pub use retiling::{flat_flip_is_lawson, flip_in_plane, split_in_plane, InPlane};
 
 /// What can go wrong inside the C++ kernel, with CGAL's/Embree's/OpenMesh's own message.
 #[derive(Debug, thiserror::Error)]

@@ -72,6 +72,14 @@ pub fn split_in_plane(a: &Point, b: &Point, c: &Point, p: &Point) -> InPlane {
     in_plane(bridge::split_in_plane(&p3(a), &p3(b), &p3(c), &p3(p)))
 }
 
+/// Whether the flip of the edge `a b` (opposite corners `c`, `d`) is one of Lawson's in a
+/// plane: the quadrilateral is flat and strictly convex, so the flip retiles, and `d` lies
+/// strictly inside the circle through `a b c`, so the flip raises the smallest of the six
+/// angles. Such flips end, in any order, with every flat region's edges locally Delaunay.
+pub fn flat_flip_is_lawson(a: &Point, b: &Point, c: &Point, d: &Point) -> bool {
+    bridge::flat_flip_is_lawson(&p3(a), &p3(b), &p3(c), &p3(d))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -99,6 +107,24 @@ mod tests {
         // d lifted off the plane by the smallest step there is.
         let off = pt(0.0, 1.0, f64::from_bits(1));
         assert_eq!(flip_in_plane(&a, &b, &c, &off), InPlane::Neither);
+    }
+
+    #[test]
+    fn a_flat_flip_is_lawson_when_the_far_corner_is_inside_the_circle() {
+        // In the plane z = 2 (the circle is a 3D one: a tilted plane's (u, v) would not
+        // keep distances).
+        let on = |u: f64, v: f64| pt(u, v, 2.0);
+        // A long thin diagonal a b across a rhombus: d is inside the circle of a b c.
+        let (a, b) = (on(0.0, 0.0), on(4.0, 0.0));
+        let (c, d) = (on(2.0, -0.5), on(2.0, 0.5));
+        assert!(flat_flip_is_lawson(&a, &b, &c, &d));
+        // The short diagonal is already Delaunay, and a square's is on the circle: no flip.
+        assert!(!flat_flip_is_lawson(&c, &d, &b, &a));
+        let (s, t) = (on(1.0, 0.0), on(0.0, 1.0));
+        assert!(!flat_flip_is_lawson(&on(0.0, 0.0), &on(1.0, 1.0), &s, &t));
+        // Reflex at a (a and b on one side of c d), or off the plane: never.
+        assert!(!flat_flip_is_lawson(&a, &b, &c, &on(-1.0, 0.125)));
+        assert!(!flat_flip_is_lawson(&a, &b, &c, &pt(2.0, 0.5, 2.0 + 1e-9)));
     }
 
     #[test]

@@ -386,46 +386,54 @@ pub(super) mod tests {
 
     #[test]
     fn a_point_lying_flat_among_its_neighbours_is_not_stray() {
-        // A cube's 13 × 13 face grids, meshed by the plain method: the carcase leaves
-        // slivers on the faces, whose points are joined to none of their nearest.
-        let grid = crate::data::cube_grid(1.0, 12).vertices;
-        let plain = ReconOptions {
-            starts: crate::recon::Starts::Count(1),
-            repair: false,
-            ..ReconOptions::default()
+        // The 12-triangle cube with a point at the centroid of a face on its top and of one
+        // on its bottom, each joined to that face's far corners only, as a carcase's early
+        // point in a sliver is. The top point's nearest lie in the top's plane; the bottom
+        // point's lie a little inside the cube, off its plane.
+        let cube = crate::data::cube_grid(1.0, 1);
+        let on = |z: f64| {
+            cube.faces
+                .iter()
+                .position(|f| f.iter().all(|&v| cube.vertices[v as usize].z == z))
+                .unwrap() as u32
         };
-        let r = reconstruct(&grid, &plain, &Silent).unwrap();
-        let (mesh, pos) = (
-            Mesh::from_faces(r.mesh.vertices.len(), &r.mesh.faces).unwrap(),
-            r.mesh.vertices,
-        );
-        let sampling = Sampling::over(&pos);
-        // Exactly: every coordinate is k/12 - 1/2, so a face's plane is one coordinate at
-        // ±1/2 shared by its corners and by the point's nearest.
-        let on_one_face = |v: VertexId| {
-            let at: Vec<VertexId> = mesh.star_faces(v).flat_map(|f| mesh.face(f)).collect();
-            let near = sampling.near(v);
-            (0..3).any(|k| {
-                let side = pos[v as usize][k];
-                side.abs() == 0.5
-                    && at.iter().all(|&w| pos[w as usize][k] == side)
-                    && near.iter().all(|&w| pos[w as usize][k] == side)
-            })
+        let (top, bottom) = (on(0.5), on(-0.5));
+        let mut pos = cube.vertices.clone();
+        let centroid = |f: u32| {
+            let c = cube.faces[f as usize].map(|v| cube.vertices[v as usize].coords);
+            Point::from((c[0] + c[1] + c[2]) / 3.0)
         };
-        let (mut flat, mut other) = (0, 0);
-        for v in 0..pos.len() as u32 {
-            let near = sampling.near(v);
-            if mesh.outgoing(v).any(|h| near.contains(&mesh.target(h))) {
-                assert!(!is_stray(&mesh, &pos, &sampling, v));
-            } else if on_one_face(v) {
-                flat += 1;
-                assert!(!is_stray(&mesh, &pos, &sampling, v), "{v}");
-            } else {
-                other += 1;
-                assert!(is_stray(&mesh, &pos, &sampling, v), "{v}");
+        let (up, down) = (pos.len() as u32, pos.len() as u32 + 1);
+        pos.extend([centroid(top), centroid(bottom)]);
+        let step = 1.0 / 16.0;
+        for (c, z) in [(centroid(top), 0.5), (centroid(bottom), -0.5 + step)] {
+            for (dx, dy) in [
+                (1, 0),
+                (-1, 0),
+                (0, 1),
+                (0, -1),
+                (1, 1),
+                (1, -1),
+                (-1, 1),
+                (-1, -1),
+            ] {
+                pos.push(Point::new(
+                    c.x + f64::from(dx) * step,
+                    c.y + f64::from(dy) * step,
+                    z,
+                ));
             }
         }
-        assert!(flat > 0, "{flat} flat, {other} other unjoined points");
+        let mut mesh = Mesh::from_faces(pos.len(), &cube.faces).unwrap();
+        mesh.split_face(top, up).unwrap();
+        mesh.split_face(bottom, down).unwrap();
+        let sampling = Sampling::over(&pos);
+        for v in [up, down] {
+            let near = sampling.near(v);
+            assert!(!mesh.outgoing(v).any(|h| near.contains(&mesh.target(h))));
+        }
+        assert!(!is_stray(&mesh, &pos, &sampling, up));
+        assert!(is_stray(&mesh, &pos, &sampling, down));
     }
 
     /// The plain method's mesh (one start, no repair) of `n` random points on a blob: it

@@ -5,6 +5,7 @@ mod carcase;
 mod completion;
 mod error;
 mod far_faces;
+mod flat_delaunay;
 mod insert;
 mod long_edges;
 pub mod merge;

@@ -13,6 +13,7 @@ use crate::mesh::{Mesh, TopologyReport};
 
 use super::carcase::build_carcase;
 use super::completion::complete;
+use super::flat_delaunay::delaunay_in_planes;
 use super::long_edges::Sampling;
 use super::merge::merge_points;
 use super::misfit::Fit;
@@ -120,6 +121,9 @@ pub struct ReconReport {
     pub flips: FlipStats,
     /// What the repair stage did.
     pub repair: RepairStats,
+    /// Flips inside planes that made the kept mesh's flat regions Delaunay, last
+    /// ([`super::flat_delaunay`]; no energy changes).
+    pub flat_flips: u64,
     /// Per stage.
     pub stages: Vec<StageReport>,
     /// Closed 2-manifold of genus 0 (always true for a returned mesh).
@@ -285,7 +289,7 @@ pub fn reconstruct(
         // Draws that fit alike where they differ leave the next draw little to decide.
         !(draws && settled)
     });
-    let Some((kept, mesh, kept_report)) = best else {
+    let Some((kept, mut mesh, kept_report)) = best else {
         return Err(first_error.expect("at least one start ran"));
     };
     let mut report = ReconReport {
@@ -296,6 +300,14 @@ pub fn reconstruct(
         ..kept_report
     };
 
+    report.flat_flips = stage(&mut report, "flat", || {
+        Ok((delaunay_in_planes(&mut mesh, &run_pos), 0, 0))
+    })?;
+    if report.flat_flips > 0 {
+        // The same in exact arithmetic; in floats the written mesh's own, so the report
+        // and a recomputation agree (the tight criterion's cone test gives slivers less).
+        report.energy_after = opts.criterion.get().energy(&mesh, &run_pos);
+    }
     let (out, topology) = stage(&mut report, "check", || {
         let (checked, topology) = final_check(&mesh, run_pos)?;
         Ok(((ids.mesh_to_merged(checked, pos), topology), 0, 0))
