@@ -1,7 +1,8 @@
 //! The whole reconstruction (thesis alg. 8.2.6 with the improvements noted in each stage):
 //! merge duplicates → reorder → tetrahedron → carcase (or one carved out of the Delaunay
-//! tetrahedralisation) → completion → final optimisation → repair → an independent
-//! from-scratch check of the result before anyone sees it.
+//! tetrahedralisation) → completion → final optimisation → repair, per start; then, on the
+//! kept start's mesh, flat regions made Delaunay and an independent from-scratch check of
+//! the result before anyone sees it.
 
 use std::sync::OnceLock;
 use std::time::Instant;
