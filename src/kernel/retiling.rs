@@ -50,6 +50,17 @@ pub enum InPlane {
     Neither,
 }
 
+impl InPlane {
+    /// Legal or not: the verdict where there is one, else what `search` says.
+    pub fn or_search(self, search: impl FnOnce() -> bool) -> bool {
+        match self {
+            InPlane::Retiles => true,
+            InPlane::Folds => false,
+            InPlane::Neither => search(),
+        }
+    }
+}
+
 fn in_plane(sign: i32) -> InPlane {
     match sign {
         1 => InPlane::Retiles,

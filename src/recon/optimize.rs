@@ -24,7 +24,7 @@ use rayon::prelude::*;
 use crate::geometry::criteria::{DeltaMemo, FlipCriterion};
 use crate::geometry::morton::space_order;
 use crate::geometry::Point;
-use crate::kernel::{flip_in_plane, InPlane};
+use crate::kernel::flip_in_plane;
 use crate::mesh::{HalfEdgeId, Mesh};
 
 use super::oracle::ContactOracle;
@@ -124,13 +124,9 @@ pub(super) fn flip_is_legal(
     }
     let p = |v: u32| &pos[v as usize];
     let (c, d) = (mesh.opposite(h), mesh.opposite(mesh.twin(h)));
-    match flip_in_plane(p(mesh.origin(h)), p(mesh.target(h)), p(c), p(d)) {
-        InPlane::Retiles => true,
-        InPlane::Folds => false,
-        InPlane::Neither => {
-            legal_in_snapshot(mesh, pos, oracle, h) && legal_in_overlay(mesh, pos, oracle, h)
-        }
-    }
+    flip_in_plane(p(mesh.origin(h)), p(mesh.target(h)), p(c), p(d)).or_search(|| {
+        legal_in_snapshot(mesh, pos, oracle, h) && legal_in_overlay(mesh, pos, oracle, h)
+    })
 }
 
 fn edge_key(mesh: &Mesh, h: HalfEdgeId) -> (u32, u32) {

@@ -140,14 +140,10 @@ pub fn site_is_free(
     site: Site,
     p: u32,
 ) -> bool {
-    match in_plane(mesh, pos, site, p) {
-        InPlane::Retiles => true,
-        InPlane::Folds => false,
-        InPlane::Neither => {
-            let (tris, removed) = site_triangles(mesh, site, p);
-            tris.iter().all(|&t| oracle.is_free(pos, t, &removed))
-        }
-    }
+    in_plane(mesh, pos, site, p).or_search(|| {
+        let (tris, removed) = site_triangles(mesh, site, p);
+        tris.iter().all(|&t| oracle.is_free(pos, t, &removed))
+    })
 }
 
 /// The placement of point `p` into face `f` if its kind is no worse than `max_kind`,
@@ -246,11 +242,11 @@ impl<'a> SiteSearch<'a> {
 
     /// [`site_is_free`], remembered blockers first.
     fn is_free(&mut self, site: Site) -> bool {
-        match in_plane(self.mesh, self.pos, site, self.p) {
-            InPlane::Retiles => return true,
-            InPlane::Folds => return false,
-            InPlane::Neither => {}
-        }
+        in_plane(self.mesh, self.pos, site, self.p).or_search(|| self.searched_free(site))
+    }
+
+    /// The search of [`Self::is_free`], for sites not in one plane.
+    fn searched_free(&mut self, site: Site) -> bool {
         let (tris, removed) = site_triangles(self.mesh, site, self.p);
         let known: Vec<Triangle> = self
             .blockers
@@ -299,8 +295,8 @@ pub(super) mod tests {
 
     /// The points of a 6 × 6 × 6 cube of unit cells, each face's inner grid points moved
     /// within the face by up to an eighth (dyadic steps, so every point lies exactly in its
-    /// face's plane), as the thesis' single start meshes them: flat regions of slivers, with
-    /// convex and reflex quadrilaterals, and creases between them.
+    /// face's plane), as the thesis' single start meshes them (and the last pass makes its
+    /// flat regions Delaunay): convex and reflex flat quadrilaterals, and creases between.
     pub(in crate::recon) fn wobbly_cube() -> (Mesh, Vec<Point>) {
         let cube = cube_grid(6.0, 6);
         let mut pos = cube.vertices.clone();
