@@ -21,6 +21,9 @@ struct CellsOut;
 // predicates.cpp ---------------------------------------------------------------------------
 int32_t orient3d(const P3& a, const P3& b, const P3& c, const P3& d);
 bool collinear3(const P3& a, const P3& b, const P3& c);
+// CGAL's coplanar_orientation: for s in the plane of p, q, r (not on one line), 1 when s lies
+// on r's side of the line pq, 0 on it, -1 across it.
+int32_t coplanar_side(const P3& p, const P3& q, const P3& r, const P3& s);
 // The flip of the diagonal ab of the quadrilateral a c b d, when the four lie in one plane and
 // c, d on either side of ab: 1 when it is strictly convex, -1 when a and b lie on one side
 // of cd; otherwise (off a plane, or a degenerate case) 0.

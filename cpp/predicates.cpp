@@ -109,6 +109,10 @@ bool collinear3(const P3& a, const P3& b, const P3& c) {
   return CGAL::collinear(pt(a), pt(b), pt(c));
 }
 
+int32_t coplanar_side(const P3& p, const P3& q, const P3& r, const P3& s) {
+  return static_cast<int32_t>(CGAL::coplanar_orientation(pt(p), pt(q), pt(r), pt(s)));
+}
+
 int32_t flip_in_plane(const P3& a, const P3& b, const P3& c, const P3& d) {
   const Point pa = pt(a), pb = pt(b), pc = pt(c), pd = pt(d);
   // The orientation is filtered: off a plane it is decided in floats, and nothing more is

@@ -54,6 +54,7 @@ pub(crate) mod bridge {
 
         fn orient3d(a: &P3, b: &P3, c: &P3, d: &P3) -> i32;
         fn collinear3(a: &P3, b: &P3, c: &P3) -> bool;
+        fn coplanar_side(p: &P3, q: &P3, r: &P3, s: &P3) -> i32;
         fn flip_in_plane(a: &P3, b: &P3, c: &P3, d: &P3) -> i32;
         fn split_in_plane(a: &P3, b: &P3, c: &P3, p: &P3) -> i32;
         fn flat_flip_is_lawson(a: &P3, b: &P3, c: &P3, d: &P3) -> bool;

@@ -8,6 +8,7 @@ mod delaunay;
 mod ffi;
 mod index;
 mod openmesh;
+mod plane;
 mod predicates;
 mod retiling;
 mod separation;
@@ -17,8 +18,9 @@ pub use baselines::{baseline, Baseline, BaselineOutput};
 pub use delaunay::{delaunay, Tetrahedralization, OUTSIDE};
 pub use index::MeshIndex;
 pub use openmesh::{openmesh_read, openmesh_write, OpenMeshView};
+pub use plane::Plane;
 pub use predicates::{
-    collinear, first_improper_contact, orientation, segment_meets_triangle,
+    collinear, coplanar_side, first_improper_contact, orientation, segment_meets_triangle,
     triangles_meet_improperly, Orientation, Triangle,
 };
 pub use retiling::{flat_flip_is_lawson, flip_in_plane, split_in_plane, InPlane};

@@ -3,6 +3,7 @@
 
 use super::ffi::bridge;
 use super::p3;
+use super::plane::{Plane, EPS, TINY};
 use super::separation::Separation;
 use crate::geometry::Point;
 
@@ -19,16 +20,37 @@ pub enum Orientation {
 
 /// The exact orientation of the tetrahedron `a b c d`.
 pub fn orientation(a: &Point, b: &Point, c: &Point, d: &Point) -> Orientation {
-    match bridge::orient3d(&p3(a), &p3(b), &p3(c), &p3(d)) {
-        x if x > 0 => Orientation::Positive,
-        0 => Orientation::Coplanar,
-        _ => Orientation::Negative,
-    }
+    Plane::through(a, b, c).side(d)
 }
 
 /// Whether three points lie on one line (exactly).
 pub fn collinear(a: &Point, b: &Point, c: &Point) -> bool {
-    bridge::collinear3(&p3(a), &p3(b), &p3(c))
+    !certainly_not_collinear(a, b, c) && bridge::collinear3(&p3(a), &p3(b), &p3(c))
+}
+
+/// Whether a component of `(b − a) × (c − a)` is certainly not 0 (Shewchuk's first-stage bound
+/// for a 2×2 determinant of differences, per component); `false` settles nothing.
+fn certainly_not_collinear(a: &Point, b: &Point, c: &Point) -> bool {
+    let (u, v) = (b - a, c - a);
+    [(1, 2), (2, 0), (0, 1)].into_iter().any(|(i, j)| {
+        let (l, r) = (u[i] * v[j], u[j] * v[i]);
+        let permanent = l.abs() + r.abs();
+        permanent.is_finite()
+            && permanent > TINY
+            && (l - r).abs() > (3.0 + 16.0 * EPS) * EPS * permanent
+    })
+}
+
+/// For `s` in the plane of `p, q, r`: on which side of the line `p q` it lies, exactly.
+/// `Positive`: on `r`'s side; `Coplanar`: on the line; `Negative`: across. `p, q, r` must not
+/// lie on one line, and `s` must be in their plane (CGAL's `coplanar_orientation`).
+pub fn coplanar_side(p: &Point, q: &Point, r: &Point, s: &Point) -> Orientation {
+    debug_assert!(!collinear(p, q, r) && orientation(p, q, r, s) == Orientation::Coplanar);
+    match bridge::coplanar_side(&p3(p), &p3(q), &p3(r), &p3(s)) {
+        x if x > 0 => Orientation::Positive,
+        0 => Orientation::Coplanar,
+        _ => Orientation::Negative,
+    }
 }
 
 /// A triangle of a mesh: its corner positions and the vertex ids that say which contacts with
@@ -136,6 +158,40 @@ mod tests {
         // A perturbation far below float resolution of the inputs' sum is still seen.
         let tiny = p(0.1, 0.2, f64::MIN_POSITIVE);
         assert_eq!(orientation(&o, &x, &y, &tiny), Orientation::Positive);
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(2000))]
+
+        /// Lattice points moved by a few ulps or by nothing: zeros and close calls, where a
+        /// wrong float filter would show, are most of the cases.
+        #[test]
+        fn the_collinearity_filter_agrees_with_cgal(
+            cells in proptest::collection::vec((-3i32..=3, -3i32..=3, -3i32..=3, -2i32..=2), 2),
+            scale in proptest::sample::select(vec![1.0, 0.1, 1e-7, 3e5]),
+            far in proptest::sample::select(vec![3.0, -0.5, 1.0 / 3.0]),
+        ) {
+            let q: Vec<Point> = cells
+                .iter()
+                .map(|&(x, y, z, ulps)| {
+                    let nudge = |t: f64| t + t * ulps as f64 * f64::EPSILON;
+                    p(nudge(x as f64 * scale + 0.5), y as f64 * scale, z as f64 * scale)
+                })
+                .collect();
+            // Three points of one line, up to the rounding of the third.
+            let third = q[0] + (q[1] - q[0]) * far;
+            let line = bridge::collinear3(&p3(&q[0]), &p3(&q[1]), &p3(&third));
+            proptest::prop_assert_eq!(collinear(&q[0], &q[1], &third), line);
+        }
+    }
+
+    #[test]
+    fn coplanar_side_of_a_line() {
+        let (o, x, y) = (p(0., 0., 0.), p(1., 0., 0.), p(1., 1., 0.));
+        let side = |s: Point| coplanar_side(&o, &x, &y, &s);
+        assert_eq!(side(p(-5., 1e-300, 0.)), Orientation::Positive);
+        assert_eq!(side(p(7., 0., 0.)), Orientation::Coplanar);
+        assert_eq!(side(p(0., -1., 0.)), Orientation::Negative);
     }
 
     #[test]

@@ -121,20 +121,21 @@ mod tests {
         assert_eq!(delaunay_in_planes(&mut mesh, &pos), 0);
         let now = energies(&mesh);
         for (k, c) in Criterion::ALL.into_iter().enumerate() {
-            if c == Criterion::Tight {
-                // Its cone test is fooled by near-parallel spokes (see the note in the
-                // README); Delaunay faces give the cube's 4π exactly.
-                assert!(
-                    (now[k] - 4.0 * std::f64::consts::PI).abs() < 1e-9,
-                    "{now:?}"
-                );
-            } else {
-                assert!(
-                    (now[k] - was[k]).abs() <= 1e-9 * was[k].max(1.0),
-                    "{c:?}: {was:?} {now:?}"
-                );
-            }
+            assert!(
+                (now[k] - was[k]).abs() <= 1e-9 * was[k].max(1.0),
+                "{c:?}: {was:?} {now:?}"
+            );
         }
+        let cube_tight = 4.0 * std::f64::consts::PI;
+        assert!(
+            (now[Criterion::ALL
+                .iter()
+                .position(|&c| c == Criterion::Tight)
+                .unwrap()]
+                - cube_tight)
+                .abs()
+                < 1e-9
+        );
     }
 
     #[test]

@@ -5,6 +5,7 @@
 
 mod abn;
 mod area;
+mod cone;
 mod edge_terms;
 mod mean;
 pub mod memo;
@@ -12,9 +13,10 @@ mod tight;
 
 pub use abn::AngleBetweenNormals;
 pub use area::Area;
+pub use cone::cone_curvature;
 pub use mean::MeanCurvature;
 pub use memo::DeltaMemo;
-pub use tight::{cone_curvature, TightCurvature};
+pub use tight::TightCurvature;
 
 use crate::geometry::Point;
 use crate::mesh::{HalfEdgeId, Mesh};

@@ -8,59 +8,13 @@
 
 use std::f64::consts::PI;
 
+use super::cone::cone_curvature;
 use super::{angle_between, FlipCriterion};
 use crate::geometry::Point;
 use crate::mesh::{HalfEdgeId, Mesh};
-use nalgebra::Vector3;
 
 /// Total absolute Gaussian curvature.
 pub struct TightCurvature;
-
-/// The curvature 2π − Σ(facet angles) of the convex cone at `v` spanned by `neighbours`,
-/// or 0 when that cone is not pointed (v is not extreme in the hull of its star).
-pub fn cone_curvature(v: &Point, neighbours: &[Point]) -> f64 {
-    let u: Vec<Vector3<f64>> = neighbours
-        .iter()
-        .filter_map(|n| (n - v).try_normalize(1e-300))
-        .collect();
-    let eps = 1e-12;
-    let mut facet_angles = 0.0;
-    let mut any_facet = false;
-    let mut all_coplanar = true;
-    for i in 0..u.len() {
-        for j in i + 1..u.len() {
-            let Some(n) = u[i].cross(&u[j]).try_normalize(1e-14) else {
-                continue;
-            };
-            let side = |k: &Vector3<f64>| n.dot(k);
-            let (mut pos, mut neg) = (false, false);
-            for k in &u {
-                let s = side(k);
-                pos |= s > eps;
-                neg |= s < -eps;
-            }
-            if pos && neg {
-                continue;
-            }
-            if !pos && !neg {
-                continue; // everything in this plane: handled as the flat case below
-            }
-            all_coplanar = false;
-            // (i, j) bound a facet only if no ray of the facet plane lies strictly between.
-            let between = u.iter().any(|k| {
-                side(k).abs() <= eps && u[i].cross(k).dot(&n) > eps && k.cross(&u[j]).dot(&n) > eps
-            });
-            if !between {
-                any_facet = true;
-                facet_angles += angle_between(&u[i], &u[j]);
-            }
-        }
-    }
-    if all_coplanar || !any_facet {
-        return 0.0;
-    }
-    (2.0 * PI - facet_angles).max(0.0)
-}
 
 fn angle_at(p: &Point, q: &Point, r: &Point) -> f64 {
     angle_between(&(q - p), &(r - p))
@@ -171,36 +125,32 @@ mod tests {
     }
 
     #[test]
-    fn cone_curvature_of_a_cube_corner_and_a_flat_vertex() {
-        let o = Point::origin();
-        let corner = [
-            Point::new(1., 0., 0.),
-            Point::new(0., 1., 0.),
-            Point::new(0., 0., 1.),
-        ];
-        assert!((cone_curvature(&o, &corner) - PI / 2.0).abs() < 1e-12);
-        let flat: Vec<Point> = (0..6)
-            .map(|i| {
-                let t = i as f64 * PI / 3.0;
-                Point::new(t.cos(), t.sin(), 0.0)
-            })
-            .collect();
-        assert_eq!(cone_curvature(&o, &flat), 0.0);
-        // A saddle: neighbours alternately above and below; v is inside their hull.
-        let saddle: Vec<Point> = (0..4)
-            .map(|i| {
-                let t = i as f64 * PI / 2.0;
-                Point::new(t.cos(), t.sin(), if i % 2 == 0 { 0.5 } else { -0.5 })
-            })
-            .collect();
-        assert_eq!(cone_curvature(&o, &saddle), 0.0);
-    }
-
-    #[test]
     fn convex_polyhedron_has_tight_energy_4pi() {
         // Any convex closed surface: K̂ = K everywhere, Σ K = 4π (Gauss–Bonnet).
         let (pos, faces) = super::super::test_support::octahedron();
         let octa = Mesh::from_faces(6, &faces).unwrap();
         assert!((TightCurvature.energy(&octa, &pos) - 4.0 * PI).abs() < 1e-9);
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+
+        /// Σ K = 4π on any closed genus-0 surface, and Σ K⁺ ≥ 4π because each hull vertex's
+        /// star spans a cone inside the hull's, so Σ K̂ = 2ΣK⁺ − ΣK ≥ 4π, folded or not.
+        /// Flips taken blindly on a grid cube make slivers of three points of one lattice
+        /// line and fans of many points in one plane: the cases a cone test gets wrong.
+        #[test]
+        fn no_closed_surface_has_less_than_4pi(picks in proptest::collection::vec(0u32..u32::MAX, 0..300)) {
+            let cube = crate::data::cube_grid(1.0, 3);
+            let mut mesh = Mesh::from_faces(cube.vertices.len(), &cube.faces).unwrap();
+            for pick in picks {
+                let h = pick % mesh.n_halfedges() as u32;
+                if mesh.can_flip(h) {
+                    mesh.flip(h).unwrap();
+                }
+            }
+            let energy = TightCurvature.energy(&mesh, &cube.vertices);
+            proptest::prop_assert!(energy >= 4.0 * PI - 1e-9, "{energy}");
+        }
     }
 }
