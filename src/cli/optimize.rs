@@ -61,12 +61,13 @@ pub fn run(args: &OptimizeArgs) -> Result<()> {
         println!("{l}");
     }
     println!(
-        "energy ({})         {:.6} before, {:.6} after ({} flips, {} rounds, {:.3}s)",
+        "energy ({})         {:.6} before, {:.6} after ({} flips, {} rounds; {} more inside planes, making flat regions Delaunay; {:.3}s)",
         args.flips.criterion_name(),
         r.energy_before,
         r.energy_after,
         r.flips.applied,
         r.flips.rounds,
+        r.flat_flips,
         r.seconds
     );
     Ok(())

@@ -56,7 +56,7 @@ pub(super) fn delaunay_in_planes(mesh: &mut Mesh, pos: &[Point]) -> u64 {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use crate::data::cube_grid;
     use crate::geometry::criteria::Criterion;
@@ -66,7 +66,7 @@ mod tests {
     /// A cube's `cells + 1`-point face grids (dyadic for `cells` a power of two, so every
     /// plane and every grid line is exact), triangulated by `cube_grid` and then scrambled by
     /// `flips` random flips inside its faces' planes: slivers, as the carcase leaves them.
-    fn scrambled_grid_cube(cells: u32, flips: usize) -> (Mesh, Vec<Point>) {
+    pub(in crate::recon) fn scrambled_grid_cube(cells: u32, flips: usize) -> (Mesh, Vec<Point>) {
         let cube = cube_grid(1.0, cells);
         let pos = cube.vertices;
         let mut mesh = Mesh::from_faces(pos.len(), &cube.faces).unwrap();
@@ -97,7 +97,7 @@ mod tests {
             .to_degrees()
     }
 
-    fn smallest_angle(mesh: &Mesh, pos: &[Point]) -> f64 {
+    pub(in crate::recon) fn smallest_angle(mesh: &Mesh, pos: &[Point]) -> f64 {
         mesh.faces()
             .into_iter()
             .map(|f| min_angle(pos, f))

@@ -306,7 +306,7 @@ pub fn reconstruct(
     })?;
     if report.flat_flips > 0 {
         // The same in exact arithmetic; in floats the written mesh's own, so the report
-        // and a recomputation agree (the tight criterion's cone test gives slivers less).
+        // and a recomputation agree.
         report.energy_after = opts.criterion.get().energy(&mesh, &run_pos);
     }
     let (out, topology) = stage(&mut report, "check", || {
@@ -520,6 +520,8 @@ pub struct OptimizeReport {
     pub energy_after: f64,
     /// Flip counters.
     pub flips: FlipStats,
+    /// Flips inside planes that made flat regions Delaunay, last ([`super::flat_delaunay`]).
+    pub flat_flips: u64,
     /// Wall time in seconds.
     pub seconds: f64,
 }
@@ -536,7 +538,9 @@ pub enum OptimizeError {
 }
 
 /// Optimises any closed oriented manifold mesh by legal flips (its topology is kept; flips
-/// never create an intersection, existing ones are left as they are).
+/// never create an intersection, existing ones are left as they are), then makes its flat
+/// regions Delaunay, as a reconstruction's last stage does: no criterion sees how a plane
+/// is triangulated, so the optimiser leaves its slivers where they were.
 pub fn optimize_mesh(
     input: &IndexedMesh,
     criterion: Criterion,
@@ -559,6 +563,7 @@ pub fn optimize_mesh(
     let mut flips = FlipSession::default();
     optimize(&mut mesh, pos, &mut oracle, settings, None, &mut flips)?;
     report.flips = flips.stats;
+    report.flat_flips = delaunay_in_planes(&mut mesh, pos);
     report.energy_after = settings.criterion.energy(&mesh, pos);
     report.seconds = t.elapsed().as_secs_f64();
     Ok((
@@ -619,6 +624,24 @@ fn final_check(mesh: &Mesh, pos: Vec<Point>) -> Result<(IndexedMesh, TopologyRep
 mod tests {
     use super::*;
     use crate::recon::Silent;
+
+    #[test]
+    fn optimising_a_mesh_makes_its_flat_regions_delaunay() {
+        use super::super::flat_delaunay::tests::{scrambled_grid_cube, smallest_angle};
+        let (mesh, pos) = scrambled_grid_cube(4, 5_000);
+        assert!(smallest_angle(&mesh, &pos) < 10.0);
+        let input = IndexedMesh {
+            vertices: pos,
+            faces: mesh.faces(),
+        };
+        let (out, r) = optimize_mesh(&input, Criterion::Mean, Optimizer::Mefa, 3).unwrap();
+        assert!(r.flat_flips > 0);
+        let optimised = Mesh::from_faces(out.vertices.len(), &out.faces).unwrap();
+        let angle = smallest_angle(&optimised, &out.vertices);
+        assert!((angle - 45.0).abs() < 1e-9, "{angle}°");
+        // A cube's mean-curvature energy: 12 edges of length 1 bent by π/2.
+        assert!((r.energy_after - 6.0 * std::f64::consts::PI).abs() < 1e-9);
+    }
 
     fn fibonacci_sphere(n: usize) -> Vec<Point> {
         let g = std::f64::consts::PI * (3.0 - 5f64.sqrt());
