@@ -126,16 +126,10 @@ pub(super) mod tests {
                 "{c:?}: {was:?} {now:?}"
             );
         }
-        let cube_tight = 4.0 * std::f64::consts::PI;
-        assert!(
-            (now[Criterion::ALL
-                .iter()
-                .position(|&c| c == Criterion::Tight)
-                .unwrap()]
-                - cube_tight)
-                .abs()
-                < 1e-9
-        );
+        // A cube's total absolute curvature, slivers or not.
+        let tight = Criterion::ALL.iter().position(|&c| c == Criterion::Tight);
+        let tight = was[tight.unwrap()];
+        assert!((tight - 4.0 * std::f64::consts::PI).abs() < 1e-9, "{tight}");
     }
 
     #[test]

@@ -106,18 +106,17 @@ fn supporting_plane(
 /// splits the others into its two sides; the farthest of each side is found by one scan.
 fn outermost(v: &Point, rays: &[Point]) -> Option<(usize, usize)> {
     let (a, reference) = (&rays[0], &rays[1]);
+    // Within a side, r lies beyond the extreme so far when it is across that one's line from a.
+    let beyond =
+        |extreme: usize, r: &Point| coplanar_side(v, &rays[extreme], a, r) == Orientation::Negative;
     let (mut left, mut right) = (1, None::<usize>);
     for (k, r) in rays.iter().enumerate().skip(2) {
         if coplanar_side(v, a, reference, r) == Orientation::Positive {
-            // r lies beyond the left extreme when it is across that extreme's line from a.
-            if coplanar_side(v, &rays[left], a, r) == Orientation::Negative {
+            if beyond(left, r) {
                 left = k;
             }
-        } else {
-            match right {
-                Some(x) if coplanar_side(v, &rays[x], a, r) != Orientation::Negative => {}
-                _ => right = Some(k),
-            }
+        } else if right.is_none_or(|x| beyond(x, r)) {
+            right = Some(k);
         }
     }
     let Some(right) = right else {
