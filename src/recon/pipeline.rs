@@ -626,6 +626,30 @@ mod tests {
     use crate::recon::Silent;
 
     #[test]
+    fn mefa_of_depth_1_is_efa_in_every_start() {
+        // A lumpy sphere, so that sequences of two flips find what single flips do not.
+        let pts: Vec<Point> = fibonacci_sphere(300)
+            .into_iter()
+            .enumerate()
+            .map(|(i, p)| p * (1.0 + 0.1 * ((i * 7919 % 13) as f64 / 13.0 - 0.5)))
+            .collect();
+        let energies = |optimizer, mefa_depth| -> Vec<u64> {
+            let opts = ReconOptions {
+                optimizer,
+                mefa_depth,
+                starts: Starts::Count(4),
+                ..ReconOptions::default()
+            };
+            let r = reconstruct(&pts, &opts, &Silent).unwrap();
+            r.report.starts.iter().map(|s| s.energy.to_bits()).collect()
+        };
+        let efa = energies(Optimizer::Efa, 4);
+        assert_eq!(efa.len(), 4);
+        assert_eq!(energies(Optimizer::Mefa, 1), efa);
+        assert_ne!(energies(Optimizer::Mefa, 2), efa);
+    }
+
+    #[test]
     fn optimising_a_mesh_makes_its_flat_regions_delaunay() {
         use super::super::flat_delaunay::tests::{scrambled_grid_cube, smallest_angle};
         let (mesh, pos) = scrambled_grid_cube(4, 5_000);

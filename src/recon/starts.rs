@@ -132,9 +132,11 @@ pub fn plans(opts: &ReconOptions, n: usize) -> Vec<StartPlan> {
         ranking,
         seed: opts.seed,
     };
+    // Never deeper than the user's MEFA: `--mefa-depth 1` inserted with depth-2 sequences
+    // in these starts, so its runs were not EFA's.
     let shallow = |order| StartPlan {
         order,
-        insertion_depth: SHALLOW_INSERTION_DEPTH,
+        insertion_depth: SHALLOW_INSERTION_DEPTH.min(opts.mefa_depth),
         ranking: opts.ranking,
         seed: opts.seed,
     };
@@ -288,7 +290,7 @@ mod tests {
                 &[
                     plan(Coarse, 1, Spread),
                     plan(Coarse, 1, Distance),
-                    plan(Sculpt, 2, Spread),
+                    plan(Sculpt, 1, Spread),
                 ],
             ),
             (opts(4, Sculpt, Optimizer::Efa, 4), &sculpt),
