@@ -86,7 +86,7 @@ impl Plane {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
 
     fn p(x: f64, y: f64, z: f64) -> Point {
@@ -101,6 +101,25 @@ mod tests {
         }
     }
 
+    /// Points of a small lattice, scaled and shifted, x moved by `ulps` units in the last
+    /// place: zeros and close calls, where a wrong float filter would show, are most cases.
+    pub(in crate::kernel) fn nudged_lattice(
+        cells: &[(i32, i32, i32, i32)],
+        scale: f64,
+    ) -> Vec<Point> {
+        cells
+            .iter()
+            .map(|&(x, y, z, ulps)| {
+                let nudge = |t: f64| t + t * ulps as f64 * f64::EPSILON;
+                p(
+                    nudge(x as f64 * scale + 0.5),
+                    y as f64 * scale,
+                    z as f64 * scale,
+                )
+            })
+            .collect()
+    }
+
     #[test]
     fn sides_of_the_xy_plane() {
         let plane = Plane::through(&p(0., 0., 0.), &p(1., 0., 0.), &p(0., 1., 0.));
@@ -112,20 +131,12 @@ mod tests {
     proptest::proptest! {
         #![proptest_config(proptest::prelude::ProptestConfig::with_cases(4000))]
 
-        /// Lattice points moved by a few ulps or by nothing: zeros and close calls, where a
-        /// wrong float filter would show, are most of the cases.
         #[test]
         fn the_float_filter_agrees_with_cgal(
             cells in proptest::collection::vec((-3i32..=3, -3i32..=3, -3i32..=3, -2i32..=2), 4),
             scale in proptest::sample::select(vec![1.0, 0.1, 1e-7, 3e5]),
         ) {
-            let q: Vec<Point> = cells
-                .iter()
-                .map(|&(x, y, z, ulps)| {
-                    let nudge = |t: f64| t + t * ulps as f64 * f64::EPSILON;
-                    p(nudge(x as f64 * scale + 0.5), y as f64 * scale, z as f64 * scale)
-                })
-                .collect();
+            let q = nudged_lattice(&cells, scale);
             let plane = Plane::through(&q[0], &q[1], &q[2]);
             proptest::prop_assert_eq!(plane.side(&q[3]), exact(&q));
             if let Some(o) = plane.side_by_floats(&q[3]) {

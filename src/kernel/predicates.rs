@@ -163,21 +163,13 @@ mod tests {
     proptest::proptest! {
         #![proptest_config(proptest::prelude::ProptestConfig::with_cases(2000))]
 
-        /// Lattice points moved by a few ulps or by nothing: zeros and close calls, where a
-        /// wrong float filter would show, are most of the cases.
         #[test]
         fn the_collinearity_filter_agrees_with_cgal(
             cells in proptest::collection::vec((-3i32..=3, -3i32..=3, -3i32..=3, -2i32..=2), 2),
             scale in proptest::sample::select(vec![1.0, 0.1, 1e-7, 3e5]),
             far in proptest::sample::select(vec![3.0, -0.5, 1.0 / 3.0]),
         ) {
-            let q: Vec<Point> = cells
-                .iter()
-                .map(|&(x, y, z, ulps)| {
-                    let nudge = |t: f64| t + t * ulps as f64 * f64::EPSILON;
-                    p(nudge(x as f64 * scale + 0.5), y as f64 * scale, z as f64 * scale)
-                })
-                .collect();
+            let q = super::super::plane::tests::nudged_lattice(&cells, scale);
             // Three points of one line, up to the rounding of the third.
             let third = q[0] + (q[1] - q[0]) * far;
             let line = bridge::collinear3(&p3(&q[0]), &p3(&q[1]), &p3(&third));
