@@ -92,13 +92,13 @@ pub struct StartPlan {
 }
 
 impl StartPlan {
-    /// What decides the run: a depth beyond what the optimiser searches is the same run.
-    /// (The plans compared here all have the user's seed.)
+    /// What decides the run: without MEFA the insertion depth does not matter. (The plans
+    /// compared here all have the user's seed, and depths no deeper than the user's MEFA.)
     fn effective(&self, opts: &ReconOptions) -> (Order, usize, Ranking) {
         let depth = match opts.optimizer {
             Optimizer::None => 0,
             Optimizer::Efa => 1,
-            Optimizer::Mefa => self.insertion_depth.min(opts.mefa_depth).max(1),
+            Optimizer::Mefa => self.insertion_depth.max(1),
         };
         (self.order, depth, self.ranking)
     }
