@@ -565,7 +565,9 @@ impl Context<'_> {
         if target == Target::Far {
             budget = budget.min(MAX_WEB_REGION);
         }
-        let mut energy = settings.criterion.energy(mesh, pos);
+        // Found on the first pass: most kinds have none (on a 100k sphere four of the five,
+        // 60 ms of whole-mesh energies).
+        let mut energy = None;
         // Vertices of refused regions: left alone from then on (a refused region of several
         // membranes is not blocked, see `alone`).
         let mut blocked = vec![false; pos.len()];
@@ -584,7 +586,8 @@ impl Context<'_> {
                 break;
             }
             work += targets.len();
-            let mut attempt = self.try_pass(mesh, oracle, flips, (&targets, target), energy)?;
+            let before = *energy.get_or_insert_with(|| settings.criterion.energy(mesh, pos));
+            let mut attempt = self.try_pass(mesh, oracle, flips, (&targets, target), before)?;
             out.count_refusal(&attempt, targets.len());
             // A bridge region refused is tried once more with wider ends (`WIDE_BRIDGE_ENDS`),
             // unless it grew back face for face as it was: on a 100k sphere the bridges are
@@ -598,7 +601,7 @@ impl Context<'_> {
                 };
                 let (wider, _) = self.region(mesh, &long, &blocked, wide, target);
                 if wider.len() > targets.len() {
-                    attempt = self.try_pass(mesh, oracle, flips, (&wider, target), energy)?;
+                    attempt = self.try_pass(mesh, oracle, flips, (&wider, target), before)?;
                     out.count_refusal(&attempt, wider.len());
                 }
             }
@@ -612,7 +615,7 @@ impl Context<'_> {
             let kept = match attempt {
                 Attempt::Kept(n, e, before) => {
                     long = long.after(&before, mesh, pos, sampling, target);
-                    energy = e;
+                    energy = Some(e);
                     out.passes += 1;
                     out.reinserted += n;
                     true

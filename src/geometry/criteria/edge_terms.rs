@@ -91,40 +91,82 @@ pub(super) fn stored_after_flip(mesh: &Mesh, h: HalfEdgeId, corners: [u32; 3]) -
 }
 
 /// The change of Σ `term` when the edge of `h` is flipped: the edge itself and the four edges
-/// of its quadrilateral change, nothing else. The terms the flip would make are `made`'s
-/// (the term itself, or a lower bound of it), the current ones `term`'s; returns the new
-/// faces' normals and the made terms too.
+/// of its quadrilateral change, nothing else. Returns the new faces' normals and the terms
+/// the flip would make too.
 fn evaluate_flip(
     mesh: &Mesh,
     pos: &[Point],
     h: HalfEdgeId,
-    (term, made_term): (
-        EdgeTerm,
-        impl Fn(&Point, &Point, &Vector3<f64>, &Vector3<f64>) -> f64,
-    ),
+    term: EdgeTerm,
     now: &mut impl Current,
 ) -> (f64, [Vector3<f64>; 2], [f64; 5]) {
+    let ([c, d], [n_cdb, n_dca], quad) = flipped_quad(mesh, pos, h);
+    let p = |v: u32| pos[v as usize];
+    let mut made = [term(&p(c), &p(d), &n_cdb, &n_dca), 0.0, 0.0, 0.0, 0.0];
+    let mut delta = made[0] - now.term(mesh, pos, h, term);
+    for (i, (e, new)) in quad.into_iter().enumerate() {
+        let (u, v) = (p(mesh.origin(e)), p(mesh.target(e)));
+        let other = now.normal(mesh, pos, mesh.face_of(mesh.twin(e)));
+        made[i + 1] = term(&u, &v, &new, &other);
+        delta += made[i + 1] - now.term(mesh, pos, e, term);
+    }
+    (delta, [n_cdb, n_dca], made)
+}
+
+/// What flipping `h` makes: the new edge's ends and the normals of the faces `c d b` and
+/// `d c a`, and the quadrilateral's edges (from `next(h)` on), each with the normal of the
+/// new face it will be in.
+#[allow(clippy::type_complexity)]
+fn flipped_quad(
+    mesh: &Mesh,
+    pos: &[Point],
+    h: HalfEdgeId,
+) -> ([u32; 2], [Vector3<f64>; 2], [(HalfEdgeId, Vector3<f64>); 4]) {
     let t = mesh.twin(h);
     let ([c, d, b], [_, _, a]) = mesh.flip_result(h);
-    let p = |v: u32| pos[v as usize];
     let n_cdb = normal_after_flip(mesh, pos, h, [c, d, b]);
     let n_dca = normal_after_flip(mesh, pos, t, [d, c, a]);
-    // Quad edges with the normal of the new face each will be in.
     let quad = [
         (mesh.next(h), n_cdb),
         (mesh.prev(h), n_dca),
         (mesh.next(t), n_dca),
         (mesh.prev(t), n_cdb),
     ];
-    let mut made = [made_term(&p(c), &p(d), &n_cdb, &n_dca), 0.0, 0.0, 0.0, 0.0];
-    let mut delta = made[0] - now.term(mesh, pos, h, term);
-    for (i, (e, new)) in quad.into_iter().enumerate() {
-        let (u, v) = (p(mesh.origin(e)), p(mesh.target(e)));
-        let other = now.normal(mesh, pos, mesh.face_of(mesh.twin(e)));
-        made[i + 1] = made_term(&u, &v, &new, &other);
-        delta += made[i + 1] - now.term(mesh, pos, e, term);
+    ([c, d], [n_cdb, n_dca], quad)
+}
+
+/// A lower bound of the change of Σ `term` when the edge of `h` is flipped: the made terms
+/// at `at_least`'s lower bounds, the current ones as they are (from `memo`), less an
+/// allowance far above the rounding of either sum (ten terms, a few ulps each). No term is
+/// negative, so a partial sum of the made terms gives a bound too: the sum stops once the
+/// bound reaches `enough` (on a 100k sphere most last flips of the search stop after the
+/// new edge's term).
+fn delta_at_least(
+    mesh: &Mesh,
+    pos: &[Point],
+    h: HalfEdgeId,
+    (term, at_least): (EdgeTerm, EdgeTerm),
+    memo: &mut DeltaMemo,
+    enough: f64,
+) -> f64 {
+    let t = mesh.twin(h);
+    let mut current = memo.term(mesh, pos, h, term);
+    for e in [mesh.next(h), mesh.prev(h), mesh.next(t), mesh.prev(t)] {
+        current += memo.term(mesh, pos, e, term);
     }
-    (delta, [n_cdb, n_dca], made)
+    let bound = |made: f64| made - current - 1e-12 * (made + current);
+    let ([c, d], [n_cdb, n_dca], quad) = flipped_quad(mesh, pos, h);
+    let p = |v: u32| pos[v as usize];
+    let mut made = at_least(&p(c), &p(d), &n_cdb, &n_dca);
+    for (e, new) in quad {
+        if bound(made) >= enough {
+            break;
+        }
+        let (u, v) = (p(mesh.origin(e)), p(mesh.target(e)));
+        let other = memo.normal(mesh, pos, mesh.face_of(mesh.twin(e)));
+        made += at_least(&u, &v, &new, &other);
+    }
+    bound(made)
 }
 
 /// The change of Σ `term` when the edge of `h` is flipped.
@@ -135,7 +177,7 @@ fn flip_delta_from(
     term: EdgeTerm,
     now: &mut impl Current,
 ) -> f64 {
-    let (delta, normals, made) = evaluate_flip(mesh, pos, h, (term, term), now);
+    let (delta, normals, made) = evaluate_flip(mesh, pos, h, term, now);
     now.would_make(mesh, h, normals, made);
     delta
 }
@@ -175,21 +217,17 @@ impl<T: EdgeSum> FlipCriterion for T {
     ) -> f64 {
         flip_delta_from(mesh, pos, h, T::term, memo)
     }
-    /// The made terms at their lower bounds, the current ones as they are, less an
-    /// allowance far above the rounding of either sum (ten terms, a few ulps each). The
-    /// memo is not told what the flip would make, since these are not the values.
+    /// The memo is not told what the flip would make, since these are not the values.
     fn flip_delta_at_least(
         &self,
         mesh: &Mesh,
         pos: &[Point],
         h: HalfEdgeId,
         memo: &mut DeltaMemo,
+        enough: f64,
     ) -> Option<f64> {
-        let (delta, _, made) = evaluate_flip(mesh, pos, h, (T::term, T::term_at_least), memo);
-        let made: f64 = made.iter().sum();
-        // Σ current = Σ made − delta.
-        let scale = made + (made - delta).abs();
-        Some(delta - 1e-12 * scale)
+        let terms = (T::term as EdgeTerm, T::term_at_least as EdgeTerm);
+        Some(delta_at_least(mesh, pos, h, terms, memo, enough))
     }
     /// A flip only changes the terms of its five edges, and no term is negative, so it
     /// cannot lower the energy by more than their sum.

@@ -57,15 +57,17 @@ pub trait FlipCriterion: Sync + Send {
     }
     /// A value never above what [`flip_delta_memo`](Self::flip_delta_memo) returns (its
     /// rounding included), cheaper to compute, where the criterion has one: the flip search
-    /// then refuses most last flips without computing their deltas.
+    /// then refuses most last flips without computing their deltas. It may stop early, with a
+    /// value of at least `enough`, once part of its sum shows that the bound reaches it.
     fn flip_delta_at_least(
         &self,
         mesh: &Mesh,
         pos: &[Point],
         h: HalfEdgeId,
         memo: &mut DeltaMemo,
+        enough: f64,
     ) -> Option<f64> {
-        let _ = (mesh, pos, h, memo);
+        let _ = (mesh, pos, h, memo, enough);
         None
     }
     /// [`flip_gain_bound`](Self::flip_gain_bound) of each edge of the quadrilateral as it
@@ -218,10 +220,10 @@ pub(crate) mod test_support {
         (mesh, pos)
     }
 
-    /// Checks that `flip_delta_at_least` is never above `flip_delta_memo`, on the bumpy
-    /// mesh (large angles) and on a fine one round a sphere (small angles, where the bound
-    /// must be close, or the search gains nothing from it, except where a flip folds its
-    /// quadrilateral); returns the median gap on the fine one relative to the terms the flip
+    /// Checks that `flip_delta_at_least`, whether it stops early or not, is never above
+    /// `flip_delta_memo`, on the bumpy mesh (large angles) and on a fine one round a sphere
+    /// (small angles, where the bound must be close, or the search gains nothing from it,
+    /// except where a flip folds its quadrilateral); returns the median gap on the fine one relative to the terms the flip
     /// changes, before and after.
     pub fn delta_at_least_is_a_bound(c: &dyn FlipCriterion) -> f64 {
         let (mut mesh, mut pos) = bumpy_mesh();
@@ -230,8 +232,12 @@ pub(crate) mod test_support {
             let mut gaps = Vec::new();
             for h in mesh.edges().filter(|&h| mesh.can_flip(h)) {
                 let exact = c.flip_delta_memo(mesh, pos, h, memo);
-                let at_least = c.flip_delta_at_least(mesh, pos, h, memo).expect("a bound");
+                let at_least = c.flip_delta_at_least(mesh, pos, h, memo, f64::INFINITY);
+                let at_least = at_least.expect("a bound");
                 assert!(at_least <= exact, "edge {h}: {at_least} > {exact}");
+                // Stopped as early as it may: after the new edge's term.
+                let early = c.flip_delta_at_least(mesh, pos, h, memo, f64::NEG_INFINITY);
+                assert!(early.unwrap() <= at_least, "edge {h}");
                 // The terms before and after: Σ after = delta + Σ before.
                 let before = c.flip_gain_bound(mesh, pos, h, memo).expect("a bound");
                 gaps.push((exact - at_least) / (exact + 2.0 * before));
