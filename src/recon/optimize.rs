@@ -467,71 +467,66 @@ impl Search<'_> {
                 return;
             }
         }
+        // A last flip needs the (costly) existence walk only if it would win; its delta is
+        // defined, and no use, even when the flip is not possible.
+        if !last && !mesh.can_flip(h) {
+            return;
+        }
         // Rounding is monotone, so a sum that reaches the best with the lower bound reaches
         // it with the delta too: the bound needs no margin of its own.
         if last {
-            let enough = self.best.0 - total;
-            let at_least = criterion.flip_delta_at_least(mesh, pos, h, self.memo, enough);
+            let at_least =
+                criterion.flip_delta_at_least(mesh, pos, h, self.memo, self.best.0 - total);
             if at_least.is_some_and(|d| total + d >= self.best.0) {
                 return;
             }
         }
-        // The delta is defined, if of no use, where the flip is not possible, so the costly
-        // existence walk waits until the flip would win or be made.
         let key = (mesh.origin(h), mesh.target(h));
         let total = total + criterion.flip_delta_memo(mesh, pos, h, self.memo);
-        let wins = total < self.best.0;
-        // A last flip is judged without making it.
-        if last {
-            if wins && mesh.can_flip(h) {
-                self.path.push(key);
-                self.best = (total, self.path.clone());
-                self.path.pop();
-            }
+        if last && !(total < self.best.0 && mesh.can_flip(h)) {
             return;
         }
         self.path.push(key);
-        // Nor is a flip made whose last flips after it would all be cut (42 % of the flips
-        // before the last on a 100k sphere's thesis start, counted at stop 14).
-        let gains = if self.path.len() + 1 == self.settings.depth {
-            criterion.gain_bounds_after_flip(mesh, pos, h, self.memo)
-        } else {
-            None
-        };
-        let [a, b, c, d] = [
-            mesh.origin(h),
-            mesh.target(h),
-            mesh.opposite(h),
-            mesh.opposite(mesh.twin(h)),
-        ];
-        // The quadrilateral around the edge about to be made, as the loop below meets it.
-        let next = [(d, b), (b, c), (c, a), (a, d)];
-        // (A flip that wins is never hopeless: no gain bound is negative.)
-        let hopeless = gains.is_some_and(|g| {
-            (0..4).all(|i| self.in_path(next[i]) || cut(total, g[i], self.best.0))
-        });
-        if hopeless {
-            if wins && mesh.can_flip(h) {
-                self.best = (total, self.path.clone());
-            }
-        } else if let Ok(undo) = mesh.flip_undoable(h) {
-            if wins {
-                self.best = (total, self.path.clone());
-            }
-            self.memo.flipped(mesh, h);
-            // The quadrilateral around the edge just made (for depth 2 these are the
-            // thesis' e_i adjacent to e'; deeper sequences continue from the latest edge).
-            let t = mesh.twin(h);
-            for (i, e) in [mesh.next(h), mesh.prev(h), mesh.next(t), mesh.prev(t)]
-                .into_iter()
-                .enumerate()
-            {
-                debug_assert_eq!((mesh.origin(e), mesh.target(e)), next[i]);
-                if !self.in_path(next[i]) {
-                    self.visit(mesh, e, total, gains.map(|g| g[i]));
+        if total < self.best.0 {
+            self.best = (total, self.path.clone());
+        }
+        // A last flip is judged without making it; nor is a flip made whose last flips after
+        // it would all be cut (42 % of the flips before the last on a 100k sphere's thesis
+        // start, counted at stop 14).
+        if !last {
+            let gains = if self.path.len() + 1 == self.settings.depth {
+                criterion.gain_bounds_after_flip(mesh, pos, h, self.memo)
+            } else {
+                None
+            };
+            let [a, b, c, d] = [
+                mesh.origin(h),
+                mesh.target(h),
+                mesh.opposite(h),
+                mesh.opposite(mesh.twin(h)),
+            ];
+            // The quadrilateral around the edge about to be made, as the loop below meets it.
+            let next = [(d, b), (b, c), (c, a), (a, d)];
+            let hopeless = gains.is_some_and(|g| {
+                (0..4).all(|i| self.in_path(next[i]) || cut(total, g[i], self.best.0))
+            });
+            if !hopeless {
+                let undo = mesh.flip_undoable(h).expect("can_flip was checked");
+                self.memo.flipped(mesh, h);
+                // The quadrilateral around the edge just made (for depth 2 these are the
+                // thesis' e_i adjacent to e'; deeper sequences continue from the latest edge).
+                let t = mesh.twin(h);
+                for (i, e) in [mesh.next(h), mesh.prev(h), mesh.next(t), mesh.prev(t)]
+                    .into_iter()
+                    .enumerate()
+                {
+                    debug_assert_eq!((mesh.origin(e), mesh.target(e)), next[i]);
+                    if !self.in_path(next[i]) {
+                        self.visit(mesh, e, total, gains.map(|g| g[i]));
+                    }
                 }
+                mesh.unflip(&undo);
             }
-            mesh.unflip(&undo);
         }
         self.path.pop();
     }
