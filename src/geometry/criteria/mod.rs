@@ -223,8 +223,8 @@ pub(crate) mod test_support {
     /// Checks that `flip_delta_at_least`, whether it stops early or not, is never above
     /// `flip_delta_memo`, on the bumpy mesh (large angles) and on a fine one round a sphere
     /// (small angles, where the bound must be close, or the search gains nothing from it,
-    /// except where a flip folds its quadrilateral); returns the median gap on the fine one relative to the terms the flip
-    /// changes, before and after.
+    /// except where a flip folds its quadrilateral); returns the median gap on the fine one
+    /// relative to the terms the flip changes, before and after.
     pub fn delta_at_least_is_a_bound(c: &dyn FlipCriterion) -> f64 {
         let (mut mesh, mut pos) = bumpy_mesh();
         let mut memo = DeltaMemo::new();
