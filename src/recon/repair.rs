@@ -586,8 +586,8 @@ impl Context<'_> {
                 break;
             }
             work += targets.len();
-            let before = *energy.get_or_insert_with(|| settings.criterion.energy(mesh, pos));
-            let mut attempt = self.try_pass(mesh, oracle, flips, (&targets, target), before)?;
+            let current = *energy.get_or_insert_with(|| settings.criterion.energy(mesh, pos));
+            let mut attempt = self.try_pass(mesh, oracle, flips, (&targets, target), current)?;
             out.count_refusal(&attempt, targets.len());
             // A bridge region refused is tried once more with wider ends (`WIDE_BRIDGE_ENDS`),
             // unless it grew back face for face as it was: on a 100k sphere the bridges are
@@ -601,7 +601,7 @@ impl Context<'_> {
                 };
                 let (wider, _) = self.region(mesh, &long, &blocked, wide, target);
                 if wider.len() > targets.len() {
-                    attempt = self.try_pass(mesh, oracle, flips, (&wider, target), before)?;
+                    attempt = self.try_pass(mesh, oracle, flips, (&wider, target), current)?;
                     out.count_refusal(&attempt, wider.len());
                 }
             }

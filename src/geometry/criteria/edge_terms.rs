@@ -139,8 +139,7 @@ fn flipped_quad(
 /// at `at_least`'s lower bounds, the current ones as they are (from `memo`), less an
 /// allowance far above the rounding of either sum (ten terms, a few ulps each). No term is
 /// negative, so a partial sum of the made terms gives a bound too: the sum stops once the
-/// bound reaches `enough` (on a 100k sphere most last flips of the search stop after the
-/// new edge's term).
+/// bound reaches `enough`.
 fn delta_at_least(
     mesh: &Mesh,
     pos: &[Point],
