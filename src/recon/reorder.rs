@@ -51,36 +51,48 @@ pub fn coarse_levels(points: &[Point], seed: u64) -> Vec<Vec<u32>> {
     let diag = (hi - lo).norm().max(f64::MIN_POSITIVE);
     let mut order: Vec<u32> = (0..points.len() as u32).collect();
     order.shuffle(&mut rand_chacha::ChaCha8Rng::seed_from_u64(seed));
-    let mut taken = vec![false; points.len()];
+    // The points left, in shuffled order, each with its cell at the finest level, from which
+    // a coarser level's cell is a shift: each level scans this list in order and keeps the
+    // points it does not take. (Scanning the points themselves in shuffled order missed the
+    // cache on every point: 1.4 s of a 1M-point run.)
+    let mut left: Vec<(u32, [i64; 3])> = order
+        .into_iter()
+        .map(|i| (i, finest_cell(&(points[i as usize] - lo), diag)))
+        .collect();
     let mut levels = Vec::new();
-    let mut left = points.len();
-    for l in 0..40 {
-        if left == 0 {
+    for l in 0..LEVELS {
+        if left.is_empty() {
             break;
         }
-        let cell = diag / f64::powi(2.0, l);
+        let shift = LEVELS - 1 - l;
         let mut seen = rustc_hash::FxHashSet::default();
         let mut level = Vec::new();
-        for &i in &order {
-            if taken[i as usize] {
-                continue;
-            }
-            let p = points[i as usize] - lo;
-            let key = [p.x, p.y, p.z].map(|c| (c / cell).floor() as i64);
-            if seen.insert(key) {
-                taken[i as usize] = true;
+        // Cells also hold points chosen at coarser levels; a level only adds new ones.
+        left.retain(|&(i, cell)| {
+            let taken = seen.insert(cell.map(|c| c >> shift));
+            if taken {
                 level.push(i);
             }
-        }
-        // Cells also hold points chosen at coarser levels; a level only adds new ones.
-        left -= level.len();
+            !taken
+        });
         levels.push(level);
     }
-    let rest: Vec<u32> = order.into_iter().filter(|&i| !taken[i as usize]).collect();
-    if !rest.is_empty() {
-        levels.push(rest);
+    if !left.is_empty() {
+        levels.push(left.into_iter().map(|(i, _)| i).collect());
     }
     levels
+}
+
+/// Levels of [`coarse_levels`] before the rest of the points go in one group.
+const LEVELS: u32 = 40;
+
+/// The cell of offset `d` (from the box's low corner) at the finest level, of side
+/// `diag / 2^(LEVELS − 1)`. The cell at level `l` is this shifted right by `LEVELS − 1 − l`:
+/// `d / diag` scaled by a power of two is exact, so its floor at level `l`, ⌊x·2^l⌋, is
+/// ⌊⌊x·2^(LEVELS−1)⌋ / 2^(LEVELS−1−l)⌋, and `d / (diag / 2^l)` rounds as `(d / diag)·2^l`.
+fn finest_cell(d: &nalgebra::Vector3<f64>, diag: f64) -> [i64; 3] {
+    let scale = f64::powi(2.0, LEVELS as i32 - 1);
+    [d.x, d.y, d.z].map(|c| ((c / diag) * scale).floor() as i64)
 }
 
 fn farthest_from(points: &[Point], from: &Point) -> (usize, f64) {
@@ -156,6 +168,65 @@ mod tests {
         let mut sorted = order.clone();
         sorted.sort();
         assert_eq!(sorted, (0..50).collect::<Vec<_>>());
+    }
+
+    /// Levels as first written: every level scans the shuffled points and floors their
+    /// offsets over its own cell size.
+    fn coarse_levels_by_floors(points: &[Point], seed: u64) -> Vec<Vec<u32>> {
+        let (lo, hi) = crate::geometry::bounding_box(points).unwrap();
+        let diag = (hi - lo).norm().max(f64::MIN_POSITIVE);
+        let mut order: Vec<u32> = (0..points.len() as u32).collect();
+        order.shuffle(&mut rand_chacha::ChaCha8Rng::seed_from_u64(seed));
+        let mut taken = vec![false; points.len()];
+        let mut levels = Vec::new();
+        for l in 0..LEVELS as i32 {
+            if taken.iter().all(|&t| t) {
+                break;
+            }
+            let cell = diag / f64::powi(2.0, l);
+            let mut seen = std::collections::HashSet::new();
+            let mut level = Vec::new();
+            for &i in &order {
+                if taken[i as usize] {
+                    continue;
+                }
+                let p = points[i as usize] - lo;
+                if seen.insert([p.x, p.y, p.z].map(|c| (c / cell).floor() as i64)) {
+                    taken[i as usize] = true;
+                    level.push(i);
+                }
+            }
+            levels.push(level);
+        }
+        let rest: Vec<u32> = order.into_iter().filter(|&i| !taken[i as usize]).collect();
+        if !rest.is_empty() {
+            levels.push(rest);
+        }
+        levels
+    }
+
+    proptest::proptest! {
+        /// The shifted finest cells are the floors of every level: on clouds of any scale
+        /// and offset, with repeated points and points on cell walls (multiples of powers
+        /// of two), and on a slab thinner than the finest cells.
+        #[test]
+        fn coarse_levels_are_the_floors_of_every_level(
+            raw in proptest::collection::vec((0u32..64, 0u32..64, 0u32..64), 1..300),
+            scale_exp in -30i32..30,
+            offset in -1e6f64..1e6,
+            jitter in 0u32..3,
+            seed in 0u64..4,
+        ) {
+            let scale = f64::powi(2.0, scale_exp);
+            let pts: Vec<Point> = raw
+                .iter()
+                .map(|&(x, y, z)| {
+                    let f = |c: u32| offset + scale * (c as f64 + jitter as f64 * 0.1);
+                    Point::new(f(x), f(y), if jitter == 2 { 1e-300 * z as f64 } else { f(z) })
+                })
+                .collect();
+            proptest::prop_assert_eq!(coarse_levels(&pts, seed), coarse_levels_by_floors(&pts, seed));
+        }
     }
 
     #[test]
