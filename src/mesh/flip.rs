@@ -70,6 +70,16 @@ impl Mesh {
     /// the two face ids, which searches holding half-edge ids cannot afford).
     pub fn flip_undoable(&mut self, h: HalfEdgeId) -> Result<FlipUndo, FlipError> {
         self.flip_check(h)?;
+        Ok(self.flip_undoable_unchecked(h))
+    }
+
+    /// [`flip_undoable`](Self::flip_undoable) for a caller that has just seen
+    /// [`can_flip`](Self::can_flip) hold: the edge-existence walk is the costly part of a
+    /// trial flip, and the flip search would otherwise walk twice (3 % of a 100k sphere's
+    /// optimisation). Flipping where the new edge exists would break the mesh; debug builds
+    /// check.
+    pub fn flip_undoable_unchecked(&mut self, h: HalfEdgeId) -> FlipUndo {
+        debug_assert!(self.flip_check(h).is_ok(), "flip of {h} refused");
         let t = self.twin(h);
         let slots = [h, self.next(h), self.prev(h), t, self.next(t), self.prev(t)];
         let mut undo = FlipUndo {
@@ -82,9 +92,8 @@ impl Mesh {
             let v = self.origin[e as usize];
             (v, self.out[v as usize])
         });
-        // Checked above: the edge-existence walk is the costly part of a trial flip.
         self.rewire(h);
-        Ok(undo)
+        undo
     }
 
     /// Restores the mesh as it was before the flip `undo` came from; flips made after it

@@ -358,7 +358,7 @@ fn replay(
         };
         threshold.get_or_insert_with(|| gain_threshold(mesh, pos, h));
         total += settings.criterion.flip_delta(mesh, pos, h);
-        undo.push(mesh.flip_undoable(h).expect("can_flip was checked"));
+        undo.push(mesh.flip_undoable_unchecked(h));
         faces.push(mesh.face_of(h));
         faces.push(mesh.face_of(mesh.twin(h)));
     }
@@ -511,7 +511,8 @@ impl Search<'_> {
                 (0..4).all(|i| self.in_path(next[i]) || cut(total, g[i], self.best.0))
             });
             if !hopeless {
-                let undo = mesh.flip_undoable(h).expect("can_flip was checked");
+                // `can_flip` held above, and nothing has flipped since.
+                let undo = mesh.flip_undoable_unchecked(h);
                 self.memo.flipped(mesh, h);
                 // The quadrilateral around the edge just made (for depth 2 these are the
                 // thesis' e_i adjacent to e'; deeper sequences continue from the latest edge).
