@@ -206,9 +206,9 @@ mod tests {
     }
 
     proptest::proptest! {
-        /// The shifted finest cells are the floors of every level: on clouds of any scale
-        /// and offset, with repeated points and points on cell walls (multiples of powers
-        /// of two), and on a slab thinner than the finest cells.
+        /// The shifted finest cells are the floors of every level: on lattice clouds of any
+        /// scale and offset, with repeated points, and on a slab thinner than the finest
+        /// cells.
         #[test]
         fn coarse_levels_are_the_floors_of_every_level(
             raw in proptest::collection::vec((0u32..64, 0u32..64, 0u32..64), 1..300),
