@@ -466,20 +466,18 @@ impl Search<'_> {
             if gain.is_some_and(|g| cut(total, g, self.best.0)) {
                 return;
             }
+            // Rounding is monotone, so a sum that reaches the best with the lower bound
+            // reaches it with the delta too: the bound needs no margin of its own.
+            let enough = self.best.0 - total;
+            let at_least = criterion.flip_delta_at_least(mesh, pos, h, self.memo, enough, gain);
+            if at_least.is_some_and(|d| total + d >= self.best.0) {
+                return;
+            }
         }
         // A last flip needs the (costly) existence walk only if it would win; its delta is
         // defined, and no use, even when the flip is not possible.
         if !last && !mesh.can_flip(h) {
             return;
-        }
-        // Rounding is monotone, so a sum that reaches the best with the lower bound reaches
-        // it with the delta too: the bound needs no margin of its own.
-        if last {
-            let at_least =
-                criterion.flip_delta_at_least(mesh, pos, h, self.memo, self.best.0 - total);
-            if at_least.is_some_and(|d| total + d >= self.best.0) {
-                return;
-            }
         }
         let key = (mesh.origin(h), mesh.target(h));
         let total = total + criterion.flip_delta_memo(mesh, pos, h, self.memo);

@@ -136,23 +136,23 @@ fn flipped_quad(
 }
 
 /// A lower bound of the change of Σ `term` when the edge of `h` is flipped: the made terms
-/// at `at_least`'s lower bounds, the current ones as they are (from `memo`), less an
-/// allowance far above the rounding of either sum (ten terms, a few ulps each). No term is
-/// negative, so a partial sum of the made terms gives a bound too: the sum stops once the
-/// bound reaches `enough`.
+/// at `at_least`'s lower bounds, the current ones as they are (`current`, their sum in any
+/// order, or from `memo`), less an allowance far above the rounding of either sum (ten
+/// terms, a few ulps each). No term is negative, so a partial sum of the made terms gives a
+/// bound too: the sum stops once the bound reaches `enough`.
 fn delta_at_least(
     mesh: &Mesh,
     pos: &[Point],
     h: HalfEdgeId,
     (term, at_least): (EdgeTerm, EdgeTerm),
     memo: &mut DeltaMemo,
-    enough: f64,
+    (enough, current): (f64, Option<f64>),
 ) -> f64 {
     let t = mesh.twin(h);
-    let mut current = memo.term(mesh, pos, h, term);
-    for e in [mesh.next(h), mesh.prev(h), mesh.next(t), mesh.prev(t)] {
-        current += memo.term(mesh, pos, e, term);
-    }
+    let current = current.unwrap_or_else(|| {
+        let quad = [h, mesh.next(h), mesh.prev(h), mesh.next(t), mesh.prev(t)];
+        quad.iter().map(|&e| memo.term(mesh, pos, e, term)).sum()
+    });
     let bound = |made: f64| made - current - 1e-12 * (made + current);
     let ([c, d], [n_cdb, n_dca], quad) = flipped_quad(mesh, pos, h);
     let p = |v: u32| pos[v as usize];
@@ -224,9 +224,11 @@ impl<T: EdgeSum> FlipCriterion for T {
         h: HalfEdgeId,
         memo: &mut DeltaMemo,
         enough: f64,
+        gain: Option<f64>,
     ) -> Option<f64> {
+        // The gain bound is the sum of the current terms.
         let terms = (T::term as EdgeTerm, T::term_at_least as EdgeTerm);
-        Some(delta_at_least(mesh, pos, h, terms, memo, enough))
+        Some(delta_at_least(mesh, pos, h, terms, memo, (enough, gain)))
     }
     /// A flip only changes the terms of its five edges, and no term is negative, so it
     /// cannot lower the energy by more than their sum.

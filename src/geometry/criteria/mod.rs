@@ -59,6 +59,8 @@ pub trait FlipCriterion: Sync + Send {
     /// rounding included), cheaper to compute, where the criterion has one: the flip search
     /// then refuses most last flips without computing their deltas. It may stop early, with a
     /// value of at least `enough`, once part of its sum shows that the bound reaches it.
+    /// `gain` is the flip's [`flip_gain_bound`](Self::flip_gain_bound), where the caller
+    /// has it (the search has just read it), so that it need not be found again.
     fn flip_delta_at_least(
         &self,
         mesh: &Mesh,
@@ -66,8 +68,9 @@ pub trait FlipCriterion: Sync + Send {
         h: HalfEdgeId,
         memo: &mut DeltaMemo,
         enough: f64,
+        gain: Option<f64>,
     ) -> Option<f64> {
-        let _ = (mesh, pos, h, memo, enough);
+        let _ = (mesh, pos, h, memo, enough, gain);
         None
     }
     /// [`flip_gain_bound`](Self::flip_gain_bound) of each edge of the quadrilateral as it
@@ -232,14 +235,17 @@ pub(crate) mod test_support {
             let mut gaps = Vec::new();
             for h in mesh.edges().filter(|&h| mesh.can_flip(h)) {
                 let exact = c.flip_delta_memo(mesh, pos, h, memo);
-                let at_least = c.flip_delta_at_least(mesh, pos, h, memo, f64::INFINITY);
+                let at_least = c.flip_delta_at_least(mesh, pos, h, memo, f64::INFINITY, None);
                 let at_least = at_least.expect("a bound");
                 assert!(at_least <= exact, "edge {h}: {at_least} > {exact}");
                 // Stopped as early as it may: after the new edge's term.
-                let early = c.flip_delta_at_least(mesh, pos, h, memo, f64::NEG_INFINITY);
+                let early = c.flip_delta_at_least(mesh, pos, h, memo, f64::NEG_INFINITY, None);
                 assert!(early.unwrap() <= at_least, "edge {h}");
                 // The terms before and after: Σ after = delta + Σ before.
                 let before = c.flip_gain_bound(mesh, pos, h, memo).expect("a bound");
+                // With the gain bound given, summed in the search's order.
+                let given = c.flip_delta_at_least(mesh, pos, h, memo, f64::INFINITY, Some(before));
+                assert!(given.unwrap() <= exact, "edge {h}");
                 gaps.push((exact - at_least) / (exact + 2.0 * before));
             }
             gaps.sort_by(f64::total_cmp);
