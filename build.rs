@@ -41,6 +41,7 @@ fn main() {
         "cpp/baselines_afsr.cpp",
         "cpp/baselines_delaunay.cpp",
         "cpp/delaunay.cpp",
+        "cpp/fixed_insphere.h",
         "src/kernel/ffi.rs",
     ] {
         println!("cargo:rerun-if-changed={file}");

@@ -70,5 +70,11 @@ SurfaceOut convex_hull(rust::Slice<const P3> points);
 
 // delaunay.cpp -----------------------------------------------------------------------------
 CellsOut delaunay_cells(rust::Slice<const P3> points);
+CellsOut delaunay_cells_epick(rust::Slice<const P3> points);
+// The sign of the in-sphere determinant of CGAL's side_of_oriented_sphere for p, q, r, s, t:
+// in the fixed-width integers the Delaunay uses first (2 when the points do not fit them),
+// and from Epick itself, for the tests that hold the one to the other.
+int32_t side_of_sphere_fixed(const P3& p, const P3& q, const P3& r, const P3& s, const P3& t);
+int32_t side_of_sphere_epick(const P3& p, const P3& q, const P3& r, const P3& s, const P3& t);
 
 }  // namespace carcase

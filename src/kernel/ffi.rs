@@ -76,6 +76,14 @@ pub(crate) mod bridge {
         fn convex_hull(points: &[P3]) -> Result<SurfaceOut>;
 
         fn delaunay_cells(points: &[P3]) -> Result<CellsOut>;
+        // Tests only: the Delaunay under plain Epick and its in-sphere stages, to check the
+        // product's against them.
+        #[allow(dead_code)]
+        fn delaunay_cells_epick(points: &[P3]) -> Result<CellsOut>;
+        #[allow(dead_code)]
+        fn side_of_sphere_fixed(p: &P3, q: &P3, r: &P3, s: &P3, t: &P3) -> i32;
+        #[allow(dead_code)]
+        fn side_of_sphere_epick(p: &P3, q: &P3, r: &P3, s: &P3, t: &P3) -> i32;
     }
 }
 
