@@ -49,6 +49,8 @@ fn tetrahedralize(
 mod tests {
     use super::*;
     use crate::kernel::{orientation, Orientation};
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
 
     /// The in-sphere sign of five points in the Delaunay's fixed-width integers (2: they do
     /// not fit) and from Epick.
@@ -82,16 +84,11 @@ mod tests {
     fn cells_are_epicks_in_epicks_order() {
         // The in-sphere test is exact either way, and CGAL's walk must be the one it takes for
         // Epick: the same cells, numbered alike, or the sculpted start may differ.
-        let mut state = 7u64;
-        let mut uniform = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
         let pts: Vec<Point> = (0..20_000)
             .map(|_| {
-                let v = nalgebra::Vector3::new(uniform(), uniform(), uniform());
+                let v: nalgebra::Vector3<f64> =
+                    nalgebra::Vector3::from_fn(|_, _| rng.gen_range(-1.0..1.0));
                 Point::from(v.normalize())
             })
             .collect();
@@ -107,13 +104,8 @@ mod tests {
         // A jittered 300 x 300 grid of spacing 1e-3 on a unit sphere, each point with its
         // grid neighbours: where Epick's filters fail, the integers must nearly always answer.
         let side = 300;
-        let mut state = 1u64;
-        let mut jitter = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64 * 4e-4
-        };
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let mut jitter = || rng.gen_range(0.0..4e-4);
         let pts: Vec<Point> = (0..side * side)
             .map(|i| {
                 let (u, v) = ((i % side) as f64 * 1e-3, (i / side) as f64 * 1e-3);
