@@ -86,7 +86,8 @@ CellsOut cells_under(rust::Slice<const P3> points) {
   std::vector<std::pair<typename Dt::Point, uint32_t>> pts;
   pts.reserve(points.size());
   for (size_t i = 0; i < points.size(); ++i)
-    pts.emplace_back(typename Dt::Point(points[i].x, points[i].y, points[i].z), static_cast<uint32_t>(i));
+    pts.emplace_back(typename Dt::Point(points[i].x, points[i].y, points[i].z),
+                     static_cast<uint32_t>(i));
   // CGAL sorts the points along a Hilbert curve before inserting them.
   Dt dt(pts.begin(), pts.end());
   if (dt.dimension() < 3) throw std::invalid_argument("all points are coplanar");

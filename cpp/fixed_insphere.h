@@ -7,7 +7,7 @@
 // of two; scaled to the smallest such power among the five points, the four differences to
 // the last point are integers, and for points close together they fit in 62 bits. The
 // determinant of the lifted differences is then a polynomial of degree 5 in them and fits in
-// 320 bits, so it is computed here exactly in six 64-bit limbs, with no allocation. Points
+// 320 bits, so it is computed here exactly in five 64-bit limbs, with no allocation. Points
 // whose coordinates span too many binary orders of magnitude (a coordinate near zero beside
 // large ones) do not fit, and the caller falls back to CGAL's exact arithmetic: this is an
 // exact shortcut, never an approximation, and a test checks it against CGAL's Mpzf
@@ -125,11 +125,16 @@ inline std::optional<int> side_of_oriented_sphere(const double p[3], const doubl
     }
   if (lsb == INT32_MAX) return 0;  // all five points at the origin
   if (top - lsb > kSpan) return std::nullopt;
-  // Integers exactly: x 2^-lsb is m shifted left, below 2^kSpan.
+  // Integers exactly: x 2^-lsb is m shifted left, below 2^kSpan. The magnitude is shifted,
+  // since shifting a negative number left is undefined in C++17.
   __int128 scaled[5][3];
   for (int i = 0; i < 5; ++i)
-    for (int k = 0; k < 3; ++k)
-      scaled[i][k] = mant[i][k] == 0 ? 0 : static_cast<__int128>(mant[i][k]) << (expo[i][k] - lsb);
+    for (int k = 0; k < 3; ++k) {
+      const int64_t m = mant[i][k];
+      const __int128 magnitude = m == 0 ? 0 : static_cast<__int128>(m < 0 ? -m : m)
+                                                  << (expo[i][k] - lsb);
+      scaled[i][k] = m < 0 ? -magnitude : magnitude;
+    }
   int64_t d[4][3];
   constexpr __int128 limit = static_cast<__int128>(1) << kDifferenceBits;
   for (int i = 0; i < 4; ++i)
