@@ -32,6 +32,19 @@ fn exponent(points: &[(f64, f64)]) -> String {
     loglog_slope(points).map_or("—".into(), |f| format!("{:.2}", f.slope))
 }
 
+/// The points at the three largest distinct n, or none when there are fewer than four sizes
+/// (then the whole fit already is this one).
+fn largest_sizes(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let mut sizes: Vec<f64> = points.iter().map(|p| p.0).collect();
+    sizes.sort_by(f64::total_cmp);
+    sizes.dedup();
+    if sizes.len() < 4 {
+        return Vec::new();
+    }
+    let from = sizes[sizes.len() - 3];
+    points.iter().copied().filter(|p| p.0 >= from).collect()
+}
+
 /// The growth section, or `None` when no method ran on two or more sizes.
 pub fn growth_section(rows: &[Row]) -> Option<String> {
     let ok: Vec<&Row> = rows.iter().filter(|r| r.status == Status::Ok).collect();
@@ -45,9 +58,14 @@ pub fn growth_section(rows: &[Row]) -> Option<String> {
     let mut s = String::from("## Growth with n\n\n");
     s.push_str(
         "Exponents b of least-squares fits t ≈ a·nᵇ over every successful run of the method \
-         (n log n shows as a little over 1).\n\n",
+         (n log n shows as a little over 1), and over the runs at the three largest n: small \
+         inputs are dominated by fixed costs, and carcase runs more starts below 20,000 \
+         points, so the asymptotic growth is the second.\n\n",
     );
-    s.push_str("| method | time exponent | peak-memory exponent | runs |\n|---|---|---|---|\n");
+    s.push_str(
+        "| method | time exponent | peak-memory exponent | time exponent, three largest n \
+         | peak-memory exponent, three largest n | runs |\n|---|---|---|---|---|---|\n",
+    );
     for m in &methods {
         let mine: Vec<&&Row> = ok.iter().filter(|r| r.method == *m).collect();
         let time: Vec<(f64, f64)> = mine
@@ -60,9 +78,11 @@ pub fn growth_section(rows: &[Row]) -> Option<String> {
             .collect();
         let _ = writeln!(
             s,
-            "| {m} | {} | {} | {} |",
+            "| {m} | {} | {} | {} | {} | {} |",
             exponent(&time),
             exponent(&memory),
+            exponent(&largest_sizes(&time)),
+            exponent(&largest_sizes(&memory)),
             mine.len()
         );
     }
@@ -144,12 +164,43 @@ mod tests {
             row("s10k", 10000, "afsr", 2.0, 50),
         ];
         let s = growth_section(&rows).unwrap();
-        assert!(s.contains("| carcase | 1.00 | 1.00 | 2 |"), "{s}");
-        assert!(s.contains("| afsr | 0.60 | 1.00 | 2 |"), "{s}");
+        assert!(s.contains("| carcase | 1.00 | 1.00 | — | — | 2 |"), "{s}");
+        assert!(s.contains("| afsr | 0.60 | 1.00 | — | — | 2 |"), "{s}");
         assert!(
             s.contains("| s10k | 10000 | 2.000 | 10.000 (5.0×) | 100 |"),
             "{s}"
         );
+    }
+
+    #[test]
+    fn the_largest_sizes_have_their_own_exponent() {
+        // Flat up to 10k (fixed costs), then linear: the whole fit is below 1, the fit over
+        // 10k, 100k and 1M is 1.
+        let rows: Vec<Row> = [
+            (1e3, 2.0),
+            (3e3, 2.0),
+            (1e4, 2.0),
+            (1e5, 20.0),
+            (1e6, 200.0),
+        ]
+        .iter()
+        .map(|&(n, t)| {
+            row(
+                &format!("s{n}"),
+                n as usize,
+                "carcase",
+                t,
+                1 + n as u64 / 1000,
+            )
+        })
+        .collect();
+        let s = growth_section(&rows).unwrap();
+        let line = s.lines().find(|l| l.starts_with("| carcase |")).unwrap();
+        let cells: Vec<&str> = line.split('|').map(str::trim).collect();
+        let whole: f64 = cells[2].parse().unwrap();
+        assert!(whole < 0.8, "{line}");
+        assert_eq!(cells[4], "1.00", "{line}");
+        assert_eq!(cells[6], "5", "{line}");
     }
 
     #[test]
