@@ -138,24 +138,20 @@ mod tests {
         /// beside larger ones) not at all.
         #[test]
         fn fixed_width_in_sphere_is_epicks(
-            picks in proptest::collection::vec(proptest::num::usize::ANY, 5),
+            picks in proptest::collection::vec(proptest::sample::select(lattice_sphere()), 5),
             scale in -70i32..70,
             shift in proptest::collection::vec(-1000i64..1000, 3),
             nudge in proptest::collection::vec(0usize..3, 5),
             dirs in proptest::collection::vec((-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0), 5),
             spread in proptest::sample::select(vec![1e-2, 1e-4, 1e-7]),
         ) {
-            let lattice = lattice_sphere();
             let unit = 2f64.powi(scale);
             let moved = |v: [f64; 3]| {
                 Point::new(v[0] * unit + shift[0] as f64 * unit,
                            v[1] * unit + shift[1] as f64 * unit,
                            v[2] * unit + shift[2] as f64 * unit)
             };
-            let exact: [Point; 5] = std::array::from_fn(|i| {
-                let q = lattice[picks[i] % lattice.len()];
-                moved(q.map(|c| c as f64))
-            });
+            let exact: [Point; 5] = std::array::from_fn(|i| moved(picks[i].map(|c| c as f64)));
             let off: [Point; 5] = std::array::from_fn(|i| {
                 let mut q = exact[i];
                 q[nudge[i]] = q[nudge[i]].next_up();
