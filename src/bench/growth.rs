@@ -18,7 +18,7 @@ fn ordered_methods(rows: &[Row]) -> Vec<&str> {
 }
 
 /// A ratio with two significant digits at most: 0.35×, 2.4×, 88×.
-fn times(r: f64) -> String {
+pub(super) fn times(r: f64) -> String {
     if r < 1.0 {
         format!("{r:.2}×")
     } else if r < 10.0 {

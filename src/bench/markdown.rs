@@ -332,6 +332,10 @@ pub fn report(rows: &[Row], facts: &RunFacts, plots: &[(&str, &str)]) -> String 
             s.push('\n');
         }
     }
+    if let Some(v) = super::versus::versus_section(rows) {
+        s.push_str(&v);
+        s.push('\n');
+    }
     if let Some(g) = super::growth::growth_section(rows) {
         s.push_str(&g);
         s.push('\n');

@@ -17,6 +17,7 @@ mod render;
 mod run;
 mod spec;
 mod svg;
+mod versus;
 
 pub use child::{last_error, run_limited, Exit, Outcome};
 pub use csv::csv;
@@ -33,3 +34,4 @@ pub use spec::{
     Suite,
 };
 pub use svg::{bar_chart, escape, loglog_chart, Bars};
+pub use versus::versus_section;
