@@ -440,3 +440,26 @@ fn sample_then_reconstruct_then_eval_against_the_source() {
     ]);
     assert!(err.contains("--vertices"), "{err}");
 }
+
+/// 50,000 random points on CGAL's cow (the dense suite's row): AFSR's mesh is 10.69 ‰ from the
+/// truth and open. Ours was 10.04 ‰ until repair's pass over several far faces, once
+/// refused, was followed by the farthest face's region alone (`src/recon/repair.rs`): that
+/// region's web came out, 7.29 ‰. Bound: under 9 ‰, and one sound piece through every point.
+#[test]
+fn dense_cow_points_come_within_afsrs_distance() {
+    let Some(truth) = cgal_mesh("cow.off") else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let pts = dir.path().join("cow.xyz");
+    let (t, p) = (truth.to_str().unwrap(), pts.to_str().unwrap());
+    run_ok(&["sample", t, "-o", p, "--random", "50000", "--seed", "2"]);
+    let e = reconstruct_and_eval(&pts, &truth, &dir.path().join("cow.ply"));
+    assert_eq!(e["closed"], true, "{e}");
+    assert_eq!(e["genus"], 0, "{e}");
+    assert_eq!(e["components"], 1, "{e}");
+    assert_eq!(e["self_intersections"], 0, "{e}");
+    assert_eq!(e["points_as_vertices"], 1.0, "{e}");
+    let h = e["hausdorff"].as_f64().unwrap();
+    assert!(h < 0.009, "Hausdorff {:.2} ‰", 1000.0 * h);
+}

@@ -569,15 +569,19 @@ impl Context<'_> {
         // 60 ms of whole-mesh energies).
         let mut energy = None;
         // Vertices of refused regions: left alone from then on (a refused region of several
-        // membranes is not blocked, see `alone`).
+        // membranes or far faces is not blocked, see `alone`).
         let mut blocked = vec![false; pos.len()];
         let (mut work, mut refused) = (0, 0);
-        // After a refused pass over the regions of several membranes, the longest one's
-        // region alone: one region made worse can outweigh others mended in the same pass,
-        // and blocking them all left them as they were (triceratops' 50k points: 28.2 →
-        // 8.07 ‰, dino's 14.8 → 5.16). Not for the other kinds: for bridges alone it left
-        // those two as they were, and on a 100k sphere, whose few bridges are gaps of the
-        // sampling that every pass leaves as they are, it doubled repair's time.
+        // After a refused pass over the regions of several membranes or far faces, the
+        // longest membrane's or farthest face's region alone: one region made worse can
+        // outweigh others mended in the same pass, and blocking them all left them as they
+        // were (triceratops' 50k points: 28.2 → 8.07 ‰, dino's 14.8 → 5.16). Far faces lie
+        // in several places at once as well: on fandisk's 100k points one pass over 27 of
+        // them raised the energy by 4.5 % and was refused, the farthest one's region alone
+        // (239 points) was kept, and a web of seven faces was gone (10.26 → 2.90 ‰); cow's
+        // 50k points 10.04 → 7.29 ‰. Not for bridges: alone it left those two as they were,
+        // and on a 100k sphere, whose few bridges are gaps of the sampling that every pass
+        // leaves as they are, it doubled repair's time.
         let mut alone = false;
         while work < MAX_WORK * pos.len() && refused < MAX_REFUSED {
             let reach = Reach::of(budget, if alone { 1 } else { usize::MAX });
@@ -622,7 +626,7 @@ impl Context<'_> {
                 }
                 Attempt::Refused { .. } => false,
             };
-            alone = !kept && near_edges > 1 && target == Target::Membrane;
+            alone = !kept && near_edges > 1 && matches!(target, Target::Membrane | Target::Far);
             if !kept {
                 refused += 1;
                 if !alone {
