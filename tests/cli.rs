@@ -442,9 +442,9 @@ fn sample_then_reconstruct_then_eval_against_the_source() {
 }
 
 /// 50,000 random points on CGAL's cow (the dense suite's row): AFSR's mesh is 10.69 ‰ from the
-/// truth and open. Ours was 10.04 ‰ until repair's pass over several far faces, once
-/// refused, was followed by the farthest face's region alone (`src/recon/repair.rs`): that
-/// region's web came out, 7.29 ‰. Bound: under 9 ‰, and one sound piece through every point.
+/// truth and open. Ours was 10.04 ‰ until a refused repair pass over several far faces was
+/// followed by the farthest face's region alone (`src/recon/repair.rs`): 7.29 ‰. Bound:
+/// under 9 ‰, and one sound piece through every point.
 #[test]
 fn dense_cow_points_come_within_afsrs_distance() {
     let Some(truth) = cgal_mesh("cow.off") else {
