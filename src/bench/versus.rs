@@ -54,11 +54,8 @@ impl Tally {
         self.sound += usize::from(sound(r));
         self.every_point += usize::from(every_point(r));
         if r.status == Status::Ok {
-            match (
-                r.hausdorff,
-                afsr.hausdorff.filter(|_| afsr.status == Status::Ok),
-            ) {
-                (Some(mine), Some(theirs)) => {
+            match (r.hausdorff, afsr.status, afsr.hausdorff) {
+                (Some(mine), Status::Ok, Some(theirs)) => {
                     self.compared += 1;
                     if mine <= theirs {
                         self.nearer += 1;
@@ -66,8 +63,9 @@ impl Tally {
                         self.farther.push((r.dataset.clone(), mine, theirs));
                     }
                 }
-                // AFSR made no mesh: any mesh is nearer.
-                (Some(_), None) => {
+                // AFSR made no mesh: any mesh is nearer. (A mesh of AFSR's without a
+                // distance, as without a truth, compares with nothing.)
+                (Some(_), status, _) if status != Status::Ok => {
                     self.compared += 1;
                     self.nearer += 1;
                 }
@@ -224,6 +222,18 @@ mod tests {
         assert!(s.contains("| afsr | 3 | 1 | 2 | — | — | — |"), "{s}");
         assert!(
             s.contains("- carcase farther than AFSR: b 2.50 against 1.00 ‰."),
+            "{s}"
+        );
+    }
+
+    #[test]
+    fn an_afsr_mesh_without_a_distance_compares_with_nothing() {
+        let mut unmeasured = row("a", "afsr", "afsr", 0.0, 1.0);
+        unmeasured.hausdorff = None;
+        let rows = vec![row("a", "carcase", "carcase", 0.002, 3.0), unmeasured];
+        let s = versus_section(&rows).unwrap();
+        assert!(
+            s.contains("| carcase | 1 | 1 | 1 | 0 of 0 | 3.0× (3.0×) | 3.0× |"),
             "{s}"
         );
     }
